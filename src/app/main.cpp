@@ -1,0 +1,2 @@
+// The `runout` command line (being written).
+int main() { return 0; }

@@ -1,0 +1,143 @@
+#pragma once
+// The site and material files, parsed, validated and converted to SI (metres, seconds, kg, Pa,
+// radians). config knows nothing of the solver: these are plain values. docs/sites.md lists every
+// key with its default, range, unit and help text; the declarations in site_schema.cpp are the
+// single source of those facts.
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace runout::config {
+
+// Bad input: names the file, the line (0 when unknown), the dotted key (empty when the file
+// itself is at fault) and what is allowed.
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::filesystem::path file, int line, std::string key, const std::string& message);
+  const std::filesystem::path& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::filesystem::path file_;
+  int line_;
+  std::string key_;
+  std::string message_;
+};
+
+enum class ConstitutiveKind { mohr_coulomb, linear_elastic };
+
+struct MaterialConfig {
+  std::string name;                 // file stem, e.g. "granular_phi30"
+  std::filesystem::path file;       // where it was read from
+  std::string description;
+  std::string source;               // paper and table the values come from
+  ConstitutiveKind model = ConstitutiveKind::mohr_coulomb;
+  double density = 0.0;             // kg/m3 (from density_kg_m3 or unit_weight_kN_m3 / g)
+  double youngs_modulus = 0.0;      // Pa
+  double poisson_ratio = 0.0;
+  double cohesion = 0.0;            // Pa
+  double friction_angle = 0.0;      // rad
+  double dilatancy_angle = 0.0;     // rad
+  double tension_cutoff = 0.0;      // Pa, >= 0
+  bool softening = false;           // [material.softening] present
+  double residual_cohesion = 0.0;   // Pa
+  double residual_friction_angle = 0.0;   // rad
+  double residual_dilatancy_angle = 0.0;  // rad
+  double softening_plastic_strain = 0.0;  // equivalent plastic strain at which residual is reached
+  double k0 = 0.0;                  // at-rest earth pressure coefficient; 0 = 1 - sin(phi)
+};
+
+enum class BaseModel { coulomb, weak_layer };
+enum class ShapeFunction { bspline2, linear };
+enum class Seeding { gmsh, lattice };
+enum class TransferScheme { usl, musl };
+enum class VelocityTransfer { apic, pic };
+enum class InitialStress { k0, gravity };
+
+struct StepConfig {
+  double height = 0.6;              // H_ini, m
+  double aspect_ratio = 3.2;        // a = H_ini / L_ini (width = height / aspect_ratio)
+  double domain_length = 0.0;       // m; 0 = automatic
+  std::string material = "granular_phi30";  // name or path as written (resolved in materials)
+};
+
+struct BaseConfig {
+  BaseModel model = BaseModel::coulomb;
+  double friction_angle = 30.0 * 3.14159265358979323846 / 180.0;  // rad
+  double layer_cohesion = 1.0;      // Pa, weak_layer only
+  int layer_cells = 1;              // weak layer thickness in cells
+};
+
+struct WallsConfig {
+  double back_friction_angle = 0.0; // rad; 0 = free slip (mirror)
+  double gate_removal_time = 0.0;   // s
+};
+
+struct GridConfig {
+  double cell_size = 0.0125;        // m (target: rounded so that L_ini is a whole number of cells)
+  ShapeFunction shape = ShapeFunction::bspline2;
+  int points_per_cell = 2;          // n, so n x n points a cell
+  Seeding seeding = Seeding::gmsh;
+};
+
+struct SolverConfig {
+  TransferScheme scheme = TransferScheme::usl;
+  VelocityTransfer transfer = VelocityTransfer::apic;
+  double cfl = 0.3;
+  double end_time = 2.0;            // s
+  bool fbar = true;
+  double gravity = 9.81;            // m/s2
+  int threads = 0;                  // 0 = OpenMP default
+};
+
+struct InitialConfig {
+  InitialStress method = InitialStress::k0;
+  double relaxation_tolerance = 1e-3;  // out-of-balance force / weight
+  int relaxation_max_steps = 20000;
+  double damping = 0.7;             // local (Cundall) damping coefficient, relaxation only
+};
+
+struct OutputConfig {
+  double frame_interval = 0.05;     // s
+  double sample_interval = 0.0025;  // s
+  bool vtk = true;
+  bool summary_png = true;
+};
+
+struct MetricsConfig {
+  double front_threshold = 0.01;    // fraction of H_ini
+  double arrest_advance = 0.001;    // fraction of L_ini
+  double arrest_window = 0.05;      // multiple of t_c
+  double stop_speed = 0.01;         // fraction of sqrt(g H_ini)
+  double stop_window = 0.25;        // multiple of t_c
+  double flowing_speed = 0.01;      // fraction of sqrt(g H_ini)
+};
+
+struct SiteConfig {
+  std::filesystem::path file;       // the site.toml read
+  std::string name;
+  std::string kind = "step_collapse";
+  std::string description;
+  std::string config_hash;          // hex digest of the effective configuration
+  StepConfig step;
+  BaseConfig base;
+  WallsConfig walls;
+  GridConfig grid;
+  SolverConfig solver;
+  InitialConfig initial;
+  OutputConfig output;
+  MetricsConfig metrics;
+  std::vector<MaterialConfig> materials;  // every material the site references, [0] = step's
+};
+
+// Reads SITE (a folder holding site.toml, or a .toml file) and the material files it names,
+// applies "--set key=value" overrides (dotted paths, e.g. "step.height_m=1.0" or
+// "material.friction_angle_deg=25" for the step's material), validates everything.
+// Throws ConfigError.
+SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::string>& overrides = {});
+
+}  // namespace runout::config

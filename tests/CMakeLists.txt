@@ -1,0 +1,47 @@
+# Tests mirror src/ in layers (STYLE.md habit 12): tests/<layer>/<module>/*.cpp becomes the
+# GoogleTest executable runout_<layer>_<module>_tests, linked to runout_<module> (and what it
+# depends on). Tests of the command line live under <layer>/app/ and run the built `runout`.
+# CTest discovers every test and labels it with its layer.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(RUNOUT_TEST_DEFINITIONS
+  RUNOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RUNOUT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  RUNOUT_EXE="$<TARGET_FILE:runout>")
+
+foreach(layer unit verification validation regression)
+  file(GLOB modules LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${layer}
+       ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*)
+  foreach(module ${modules})
+    file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/${module}/*.cpp)
+    if(NOT sources)
+      continue()
+    endif()
+    set(target runout_${layer}_${module}_tests)
+    add_executable(${target} ${sources})
+    target_compile_definitions(${target} PRIVATE ${RUNOUT_TEST_DEFINITIONS})
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${target} PRIVATE GTest::gtest_main)
+    if(module STREQUAL "app")
+      target_link_libraries(${target} PRIVATE runout_io nlohmann_json::nlohmann_json
+                            VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+      add_dependencies(${target} runout)
+    elseif(module STREQUAL "io")
+      target_link_libraries(${target} PRIVATE runout_io VTK::CommonCore VTK::CommonDataModel VTK::IOXML
+                            nlohmann_json::nlohmann_json)
+    else()
+      target_link_libraries(${target} PRIVATE runout_${module})
+    endif()
+    gtest_discover_tests(${target} PROPERTIES LABELS ${layer} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endforeach()
+
+if(RUNOUT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/*.cpp)
+  if(bench_sources)
+    add_executable(runout_benchmarks ${bench_sources})
+    target_link_libraries(runout_benchmarks PRIVATE runout_core runout_material benchmark::benchmark_main)
+  endif()
+endif()
