@@ -1,0 +1,35 @@
+#pragma once
+// The constitutive models the solver can hold, as one value type, and what it asks of them.
+// Materials are data indexed by id (std::vector<ConstitutiveModel>); std::visit picks the model,
+// once per call, without virtual dispatch. docs/theory.md derives every formula.
+#include "material/linear_elastic.hpp"
+#include "material/material_state.hpp"
+#include "material/mohr_coulomb.hpp"
+#include "material/tensor.hpp"
+
+#include <Eigen/Core>
+
+#include <variant>
+
+namespace runout {
+
+using ConstitutiveModel = std::variant<LinearElastic, MohrCoulomb>;
+
+// Throws std::invalid_argument if the parameters are out of range.
+void validate(const ConstitutiveModel& model);
+
+MaterialState update(const ConstitutiveModel& model, const MaterialState& state, const Sym3& d_eps);
+
+// Linear elasticity in the same form as the Mohr-Coulomb update with tangent (region elastic).
+UpdateWithTangent update_with_tangent(const LinearElastic& model, const MaterialState& state, const Sym3& d_eps);
+UpdateWithTangent update_with_tangent(const ConstitutiveModel& model, const MaterialState& state,
+                                      const Sym3& d_eps);
+
+double bulk_modulus(const ConstitutiveModel& model);   // K, Pa
+double shear_modulus(const ConstitutiveModel& model);  // G, Pa
+double p_wave_modulus(const ConstitutiveModel& model); // K + 4 G / 3, Pa: c_p = sqrt(M / rho) for the CFL step
+
+// 0.5 sigma : C^-1 : sigma, J/m3, the elastic energy stored at stress sigma.
+double elastic_energy_density(const ConstitutiveModel& model, const Sym3& sigma);
+
+}  // namespace runout
