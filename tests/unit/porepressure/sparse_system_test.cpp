@@ -14,6 +14,8 @@
 namespace runout::porepressure {
 namespace {
 
+using SparseSystemTest = testing::WithParallelEnvironment;
+
 // Solves use relative_tolerance 1e-12 on ||b - A h|| / ||b||. For these well-conditioned systems
 // (condition number ~ 1e2 to 1e3) the head error is at most cond * 1e-12 * |h| ~ 1e-9 |h|.
 constexpr double solver_tolerance = 1e-12;
@@ -49,7 +51,7 @@ void fix_left_and_right(SparseSystem& system, double left_value, double right_va
   }
 }
 
-TEST(SparseSystem, GraphHasNinePointStencilAndIsNeverRebuilt) {
+TEST_F(SparseSystemTest, GraphHasNinePointStencilAndIsNeverRebuilt) {
   const NodeGrid grid{7, 5, 0.5, 0.25};
   SparseSystem system(grid, tight_options());
   // In 1-D a node couples to |i - i'| <= 1: n + 2 (n - 1) = 3n - 2 pairs; the 9-point graph is the
@@ -74,7 +76,7 @@ TEST(SparseSystem, GraphHasNinePointStencilAndIsNeverRebuilt) {
   }
 }
 
-TEST(SparseSystem, DirichletValuesGiveTheExactLinearProfile) {
+TEST_F(SparseSystemTest, DirichletValuesGiveTheExactLinearProfile) {
   // Steady conduction between h = 2 at x = 0 and h = 5 at x = L, no flow through top and bottom:
   // h = 2 + 3 x / L. Q1 contains linear fields, so the nodal values are exact up to the solve.
   const NodeGrid grid{11, 4, 0.3, 0.2};
@@ -97,7 +99,23 @@ TEST(SparseSystem, DirichletValuesGiveTheExactLinearProfile) {
   }
 }
 
-TEST(SparseSystem, InactiveNodesKeepTheirValues) {
+TEST_F(SparseSystemTest, ProcessLocalSystemSolvesTheSameProblem) {
+  // Distribution::process_local (one system per MPI process, for ensembles) on the problem above.
+  const NodeGrid grid{11, 4, 0.3, 0.2};
+  const double length = 10 * grid.cell_size_x;
+  SolverOptions options = tight_options();
+  options.distribution = Distribution::process_local;
+  SparseSystem system(grid, options);
+  fix_left_and_right(system, 2.0, 5.0);
+  assemble_all_cells(system, 1e-6, 0.0);
+  std::vector<double> head(grid.n_nodes(), 0.0);
+  system.solve(head);
+  for (int node = 0; node < grid.n_nodes(); ++node) {
+    EXPECT_NEAR(head[node], 2.0 + 3.0 * node_x(grid, node) / length, head_tolerance * 5.0) << "node " << node;
+  }
+}
+
+TEST_F(SparseSystemTest, InactiveNodesKeepTheirValues) {
   // Bottom two rows of nodes active (the cells of row k = 0 assembled), the rows above inactive with
   // arbitrary values. The active part is the linear profile between its Dirichlet ends; the
   // inactive nodes come back bit for bit as they went in.
@@ -130,7 +148,7 @@ TEST(SparseSystem, InactiveNodesKeepTheirValues) {
   }
 }
 
-TEST(SparseSystem, InactiveNeighboursActAsFixedValuesForActiveRows) {
+TEST_F(SparseSystemTest, InactiveNeighboursActAsFixedValuesForActiveRows) {
   // h = 1 + 2x + 0.5 x z is harmonic and discretely harmonic for Q1 on a uniform grid (the
   // 9-point stencil sums x z over a ring of neighbours whose offsets cancel), so the Q1 solution
   // with these boundary values is the field itself at every node. Every cell is assembled; left,
@@ -163,7 +181,7 @@ TEST(SparseSystem, InactiveNeighboursActAsFixedValuesForActiveRows) {
   }
 }
 
-TEST(SparseSystem, ZeroValuesStartsAFreshAssembly) {
+TEST_F(SparseSystemTest, ZeroValuesStartsAFreshAssembly) {
   // -k h'' = s with h(0) = h(L) = 0, uniform in z: h = s x (L - x) / (2k). Linear elements are
   // nodally exact for this 1-D problem (the Green's function lies in the element space), and the
   // z direction adds nothing (the solution is constant in z and the Q1 load is a tensor product).
@@ -192,7 +210,8 @@ struct SolverVariant {
   const char* name;
 };
 
-class SolverVariants : public ::testing::TestWithParam<SolverVariant> {};
+class SolverVariants : public testing::WithParallelEnvironment,
+                       public ::testing::WithParamInterface<SolverVariant> {};
 
 TEST_P(SolverVariants, SolveThe1dSourceProblemOnA2dGrid) {
   // The problem of ZeroValuesStartsAFreshAssembly on a finer grid, solved by each method and
@@ -217,7 +236,7 @@ TEST_P(SolverVariants, SolveThe1dSourceProblemOnA2dGrid) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    SparseSystem, SolverVariants,
+    SparseSystemTest, SolverVariants,
     ::testing::Values(
         SolverVariant{KrylovMethod::conjugate_gradient, Preconditioner::none, "cg_none"},
         SolverVariant{KrylovMethod::conjugate_gradient, Preconditioner::jacobi, "cg_jacobi"},
@@ -227,7 +246,7 @@ INSTANTIATE_TEST_SUITE_P(
         SolverVariant{KrylovMethod::gmres, Preconditioner::incomplete_lu, "gmres_riluk"}),
     [](const ::testing::TestParamInfo<SolverVariant>& info) { return std::string(info.param.name); });
 
-TEST(SparseSystem, NonConvergenceThrowsWithReportAndLeavesHeadUntouched) {
+TEST_F(SparseSystemTest, NonConvergenceThrowsWithReportAndLeavesHeadUntouched) {
   // Two unpreconditioned CG iterations cannot bring a 21 x 21 Poisson system to 1e-12: CG needs
   // of the order of sqrt(condition number) ~ n iterations.
   const NodeGrid grid{21, 21, 0.05, 0.05};
@@ -252,7 +271,7 @@ TEST(SparseSystem, NonConvergenceThrowsWithReportAndLeavesHeadUntouched) {
   EXPECT_EQ(head, before);
 }
 
-TEST(SparseSystem, ZeroRightHandSideGivesZeroHeadWithoutIterating) {
+TEST_F(SparseSystemTest, ZeroRightHandSideGivesZeroHeadWithoutIterating) {
   const NodeGrid grid{5, 5, 1.0, 1.0};
   SparseSystem system(grid, tight_options());
   fix_left_and_right(system, 0.0, 0.0);
@@ -266,7 +285,7 @@ TEST(SparseSystem, ZeroRightHandSideGivesZeroHeadWithoutIterating) {
   }
 }
 
-TEST(SparseSystem, RejectsBadInput) {
+TEST_F(SparseSystemTest, RejectsBadInput) {
   const NodeGrid grid{4, 3, 1.0, 1.0};
   EXPECT_THROW(SparseSystem(NodeGrid{1, 3, 1.0, 1.0}), std::invalid_argument);
   EXPECT_THROW(SparseSystem(NodeGrid{4, 3, 0.0, 1.0}), std::invalid_argument);
@@ -284,6 +303,7 @@ TEST(SparseSystem, RejectsBadInput) {
 }
 
 TEST(ParallelEnvironment, IsActiveOnceAndCannotBeCreatedTwice) {
+  testing::require_parallel_environment();
   EXPECT_TRUE(ParallelEnvironment::is_active());
   EXPECT_THROW(ParallelEnvironment second, std::logic_error);
   EXPECT_TRUE(ParallelEnvironment::is_active());
