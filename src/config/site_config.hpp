@@ -42,8 +42,9 @@ struct MaterialConfig {
   double cohesion = 0.0;            // Pa
   double friction_angle = 0.0;      // rad
   double dilatancy_angle = 0.0;     // rad
-  double tension_cutoff = 0.0;      // Pa, >= 0
+  double tension_cutoff = 0.0;      // Pa, >= 0; at most the apex c / tan(phi) (load_site caps it)
   bool softening = false;           // [material.softening] present
+  // Residual values: equal to the initial ones where they do not soften (always, without softening).
   double residual_cohesion = 0.0;   // Pa
   double residual_friction_angle = 0.0;   // rad
   double residual_dilatancy_angle = 0.0;  // rad
@@ -63,6 +64,8 @@ struct StepConfig {
   double aspect_ratio = 3.2;        // a = H_ini / L_ini (width = height / aspect_ratio)
   double domain_length = 0.0;       // m; 0 = automatic
   std::string material = "granular_phi30";  // name or path as written (resolved in materials)
+
+  double width() const { return height / aspect_ratio; }  // L_ini, m
 };
 
 struct BaseConfig {
@@ -132,6 +135,7 @@ struct SiteConfig {
   OutputConfig output;
   MetricsConfig metrics;
   std::vector<MaterialConfig> materials;  // every material the site references, [0] = step's
+  std::vector<std::string> overrides;     // the "--set" strings applied, as given
 };
 
 // Reads SITE (a folder holding site.toml, or a .toml file) and the material files it names,
@@ -139,5 +143,18 @@ struct SiteConfig {
 // "material.friction_angle_deg=25" for the step's material), validates everything.
 // Throws ConfigError.
 SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::string>& overrides = {});
+
+// Every effective value of the site and its materials, one "key = value" line each, keys sorted,
+// reals in SI with 12 significant digits, file paths left out: what config_hash digests, and what
+// an output may store to say exactly which configuration made it.
+std::string canonical_dump(const SiteConfig& site);
+
+// FNV-1a 64 of canonical_dump(site), 16 lower-case hex digits. load_site stores it in
+// SiteConfig::config_hash; call again after changing a loaded SiteConfig in code.
+std::string compute_config_hash(const SiteConfig& site);
+
+// The key reference of docs/sites.md (Markdown tables for the site and material files), rendered
+// from the schema that parses them.
+std::string schema_reference_markdown();
 
 }  // namespace runout::config
