@@ -477,15 +477,16 @@ SolveReport SparseSystem::solve(std::vector<double>& head) {
         problem->setRightPrec(self.preconditioner);
       }
     }
-    if (!problem->setProblem()) {
-      throw std::logic_error("SparseSystem::solve: Belos rejected the linear problem");
+    if (problem->setProblem()) {
+      auto solver = make_krylov_solver(self.options, problem);
+      solver->solve();
+      report.iterations = solver->getNumIters();
+    } else {
+      failure = " (Belos rejected the linear problem)";
     }
-    auto solver = make_krylov_solver(self.options, problem);
-    solver->solve();
-    report.iterations = solver->getNumIters();
-  } catch (const std::logic_error&) {
-    throw;
   } catch (const std::exception& error) {
+    // Breakdowns (e.g. CG meeting a direction of non-positive curvature: the matrix is not SPD)
+    // and preconditioner failures (a zero pivot) end up here.
     failure = std::string(" (") + error.what() + ")";
   }
 

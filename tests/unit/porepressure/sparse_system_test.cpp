@@ -271,6 +271,24 @@ TEST_F(SparseSystemTest, NonConvergenceThrowsWithReportAndLeavesHeadUntouched) {
   EXPECT_EQ(head, before);
 }
 
+TEST_F(SparseSystemTest, BreakdownOnANonPositiveMatrixIsASolveError) {
+  // The negated diffusion matrix is negative definite on the active nodes: CG meets p^T A p < 0
+  // at its first step and Belos stops; that must reach the caller as a SolveError with context.
+  const NodeGrid grid{6, 6, 1.0, 1.0};
+  SolverOptions options = tight_options();
+  options.preconditioner = Preconditioner::none;
+  SparseSystem system(grid, options);
+  fix_left_and_right(system, 0.0, 1.0);
+  const CellMatrix negated = -q1_diffusion_matrix(1.0, 1.0, 1.0, 1.0);
+  for (int k = 0; k < grid.n_cells_z(); ++k) {
+    for (int i = 0; i < grid.n_cells_x(); ++i) {
+      system.add_cell_matrix({i, k}, negated);
+    }
+  }
+  std::vector<double> head(grid.n_nodes(), 0.0);
+  EXPECT_THROW(system.solve(head), SolveError);
+}
+
 TEST_F(SparseSystemTest, ZeroRightHandSideGivesZeroHeadWithoutIterating) {
   const NodeGrid grid{5, 5, 1.0, 1.0};
   SparseSystem system(grid, tight_options());
