@@ -15,8 +15,9 @@
 // finalised. A static guard would finalise MPI during static destruction, in an unspecified order
 // relative to Teuchos' and Kokkos' own statics, and OpenMPI's singleton start forks a helper
 // daemon, which is best done once at start-up rather than at the first pore-pressure step in the
-// middle of a run. An object in main gives one well-defined lifetime. (The tests get the same
-// lifetime from a GoogleTest event listener around the whole test program.)
+// middle of a run. An object in main gives one well-defined lifetime. (The tests start it on first
+// need and finalise it from a GoogleTest event listener at the end of the test program, still
+// inside main: tests/unit/porepressure/parallel_test_listener.hpp.)
 //
 // The implementation lives in sparse_system.cpp, the one translation unit that includes Trilinos.
 
