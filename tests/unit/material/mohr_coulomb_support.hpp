@@ -7,10 +7,12 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <ostream>
+#include <random>
 #include <vector>
 
 namespace runout {
@@ -162,5 +164,115 @@ inline bool in_flow_cone(const Eigen::Vector3d& s, const Eigen::Vector3d& trial,
   }
   return false;
 }
+
+}  // namespace runout::test
+
+namespace runout::test {
+
+// A trial stress built backwards in the interior of a return region, with its return.
+struct RegionSample {
+  Eigen::Vector3d returned;  // sorted
+  Eigen::Vector3d trial;     // sorted
+  double plastic_strain_increment = 0.0;  // sqrt(2 dev(d eps_p) : dev(d eps_p)), d eps_p = C^-1 (trial - returned)
+};
+
+// The returned stress strictly inside the facet that names `region` and multipliers in
+// [0.2, 1] of `stress_scale` (as stress) for the flows of the planes meeting there, so that the
+// trial lies inside the region, away from its boundaries. Needs s* < t (the cut-off below the apex).
+inline RegionSample sample_region(ReturnRegion region, const Hooke& hooke, const Strength& s, double stress_scale,
+                                  std::mt19937& rng) {
+  std::uniform_real_distribution<double> fraction(0.2, 0.8);
+  std::uniform_real_distribution<double> amount(0.2, 1.0);
+  const double t = s.tension;
+  const double s_star = s.s_star();
+  const double sin_phi = s.sin_phi();
+  const auto mc_major = [&](double minor) { return ((1.0 - sin_phi) * minor + s.k()) / (1.0 + sin_phi); };
+  const auto shear_flow = [&](int i, int j) -> Eigen::Vector3d { return amount(rng) * stress_scale / (2.0 * hooke.shear()) * hooke.stiffness(s.flow(i, j)); };
+  const auto cut = [&](int i) -> Eigen::Vector3d { return amount(rng) * stress_scale * unit(i); };
+  const double below = s_star - stress_scale * (0.2 + 2.0 * fraction(rng));  // a sigma_3 below the corner
+  const double between = s_star + fraction(rng) * (t - s_star);              // s* < . < t
+  Eigen::Vector3d x;
+  Eigen::Vector3d excess = Eigen::Vector3d::Zero();
+  switch (region) {
+    case ReturnRegion::main_plane: {
+      const double major = mc_major(below);
+      x = {major, below + fraction(rng) * (major - below), below};
+      excess = shear_flow(0, 2);
+      break;
+    }
+    case ReturnRegion::edge_triaxial_compression:
+      x = {mc_major(below), mc_major(below), below};
+      excess = shear_flow(0, 2) + shear_flow(1, 2);
+      break;
+    case ReturnRegion::edge_triaxial_extension:
+      x = {mc_major(below), below, below};
+      excess = shear_flow(0, 2) + shear_flow(0, 1);
+      break;
+    case ReturnRegion::tension_plane:
+      x = {t, between + fraction(rng) * (t - between), between};
+      excess = cut(0);
+      break;
+    case ReturnRegion::tension_edge:
+      x = {t, t, between};
+      excess = cut(0) + cut(1);
+      break;
+    case ReturnRegion::tension_main_corner:
+      x = {t, between, s_star};
+      excess = shear_flow(0, 2) + cut(0);
+      break;
+    case ReturnRegion::tension_compression_corner:
+      x = {t, t, s_star};
+      excess = shear_flow(0, 2) + shear_flow(1, 2) + cut(0) + cut(1);
+      break;
+    case ReturnRegion::tension_extension_corner:
+      x = {t, s_star, s_star};
+      excess = shear_flow(0, 2) + shear_flow(0, 1) + cut(0);
+      break;
+    case ReturnRegion::apex:
+      x = {t, t, t};
+      excess = cut(0) + cut(1) + cut(2);
+      break;
+    case ReturnRegion::elastic:  // hydrostatic below t <= c cot(phi): admissible, nothing to return
+      x = {between, between, between};
+      break;
+  }
+  const Eigen::Vector3d plastic_strain = hooke.compliance(excess);
+  const Eigen::Vector3d deviator = plastic_strain - plastic_strain.mean() * Eigen::Vector3d::Ones();
+  return {x, x + excess, std::sqrt(2.0 * deviator.squaredNorm())};
+}
+
+inline constexpr ReturnRegion plastic_regions[] = {
+    ReturnRegion::main_plane,          ReturnRegion::edge_triaxial_compression, ReturnRegion::edge_triaxial_extension,
+    ReturnRegion::tension_plane,       ReturnRegion::tension_edge,              ReturnRegion::tension_main_corner,
+    ReturnRegion::tension_compression_corner, ReturnRegion::tension_extension_corner, ReturnRegion::apex};
+
+}  // namespace runout::test
+
+namespace runout::test {
+
+// Parameters of a Mohr-Coulomb material as the tests hold them, and its strength at a plastic
+// strain: linear from initial to residual over [0, softening_plastic_strain], constant beyond;
+// t = min(tension_cutoff, c cot(phi)).
+struct MaterialParameters {
+  double youngs_modulus, poisson_ratio;
+  double cohesion, friction_angle, dilatancy_angle;
+  double residual_cohesion, residual_friction_angle, residual_dilatancy_angle;
+  double softening_plastic_strain;
+  double tension_cutoff;
+
+  Hooke hooke() const { return {youngs_modulus, poisson_ratio}; }
+  MohrCoulomb model() const {
+    return {youngs_modulus, poisson_ratio, cohesion, friction_angle, dilatancy_angle, residual_cohesion,
+            residual_friction_angle, residual_dilatancy_angle, softening_plastic_strain, tension_cutoff};
+  }
+  Strength at(double eps_p) const {
+    const double w = softening_plastic_strain > 0.0 ? std::clamp(eps_p / softening_plastic_strain, 0.0, 1.0) : 0.0;
+    const double c = cohesion + w * (residual_cohesion - cohesion);
+    const double phi = friction_angle + w * (residual_friction_angle - friction_angle);
+    const double psi = dilatancy_angle + w * (residual_dilatancy_angle - dilatancy_angle);
+    const double apex = phi > 0.0 ? c / std::tan(phi) : tension_cutoff;
+    return {c, phi, psi, std::min(tension_cutoff, apex)};
+  }
+};
 
 }  // namespace runout::test
