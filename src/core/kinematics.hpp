@@ -1,0 +1,34 @@
+#pragma once
+// Incremental kinematics of the objective stress update (Crosta et al. 2009, eqs. 6-8):
+// the step's deformation gradient DF = I + dt grad(v) is split as DF = DR DU; the stress is turned
+// with the material by DR (eq. 6), the strain increment is DU - I (eq. 7), and the material model
+// takes it from there (eq. 8 on). Plane strain: 2x2 in-plane tensors, yy along for the ride.
+#include "material/tensor.hpp"
+
+namespace runout {
+
+struct PolarDecomposition {
+  Mat2 rotation;  // DR, proper orthogonal
+  Mat2 stretch;   // DU, symmetric positive definite
+};
+
+// F = R U in closed form for det F > 0: R is the rotation by the angle theta with
+// tan(theta) = (F_zx - F_xz) / (F_xx + F_zz), U = R^T F (docs/theory.md derives it).
+PolarDecomposition polar_decompose(const Mat2& F);
+
+// R s R^T of the in-plane block; yy is normal to the plane of rotation and unchanged.
+Sym3 rotate(const Sym3& s, const Mat2& R);
+
+struct ObjectiveIncrement {
+  Mat2 rotation;  // DR: turn the stress of the last step by it before the update
+  Sym3 d_eps;     // DU - I, tensor shear, yy = 0 (plane strain)
+};
+ObjectiveIncrement objective_increment(const Mat2& dF);
+
+// F-bar (de Souza Neto, Peric, Dutko and Owen 1996, Int. J. Solids Struct. 33; with the cell
+// average of J in the material point method, Coombs et al. 2018, CMAME 333): the volume change of
+// dF is replaced by the cell average J_bar and its isochoric part kept. In plane strain (two
+// dimensions) dF_bar = (J_bar / det dF)^(1/2) dF, so that det dF_bar = J_bar.
+Mat2 fbar(const Mat2& dF, double cell_average_J);
+
+}  // namespace runout
