@@ -1,0 +1,28 @@
+#include "core/grid.hpp"
+
+#include <cmath>
+
+namespace runout::core {
+
+int GridGeometry::cell_of(const Vec2& x) const {
+  const Vec2 local = (x - origin) / cell_size;
+  const int i = static_cast<int>(std::floor(local.x()));
+  const int j = static_cast<int>(std::floor(local.y()));
+  return i + j * n_cells_x;
+}
+
+Grid::Grid(const GridGeometry& geometry_in) : geometry(geometry_in) {
+  const auto n = static_cast<std::size_t>(geometry.n_nodes());
+  mass.assign(n, 0.0);
+  momentum.assign(n, Vec2::Zero());
+  force.assign(n, Vec2::Zero());
+  velocity.assign(n, Vec2::Zero());
+}
+
+void Grid::reset() {
+  std::fill(mass.begin(), mass.end(), 0.0);
+  std::fill(momentum.begin(), momentum.end(), Vec2::Zero());
+  std::fill(force.begin(), force.end(), Vec2::Zero());
+}
+
+}  // namespace runout::core

@@ -1,0 +1,45 @@
+#pragma once
+// The fixed (Eulerian) background grid: uniform square cells of size h. Nodes carry mass, momentum,
+// force and velocity, reset every step. One ring of ghost nodes lies outside the domain, so that the
+// quadratic B-spline stencil of a point anywhere inside the domain stays on the grid; the walls use
+// the ghosts as mirror images (free slip) or as contact nodes.
+#include <vector>
+
+#include "material/tensor.hpp"
+
+namespace runout::core {
+
+struct GridGeometry {
+  Vec2 origin = Vec2::Zero();  // lower-left corner of the domain (node (0, 0))
+  double cell_size = 0.0;
+  int n_cells_x = 0;
+  int n_cells_z = 0;
+  static constexpr int ghost = 1;
+
+  // Node indices run from -ghost to n_cells + ghost in each direction.
+  int n_nodes_x() const { return n_cells_x + 1 + 2 * ghost; }
+  int n_nodes_z() const { return n_cells_z + 1 + 2 * ghost; }
+  int n_nodes() const { return n_nodes_x() * n_nodes_z(); }
+  int node(int i, int j) const { return (i + ghost) + (j + ghost) * n_nodes_x(); }
+  Vec2 node_position(int i, int j) const { return origin + cell_size * Vec2(i, j); }
+  int n_cells() const { return n_cells_x * n_cells_z; }
+  // The cell holding position x (may lie outside [0, n_cells) when x is outside the domain).
+  int cell_of(const Vec2& x) const;
+  bool inside(const Vec2& x) const {
+    const Vec2 local = (x - origin) / cell_size;
+    return local.x() >= 0.0 && local.y() >= 0.0 && local.x() < n_cells_x && local.y() < n_cells_z;
+  }
+};
+
+struct Grid {
+  GridGeometry geometry;
+  std::vector<double> mass;
+  std::vector<Vec2> momentum;
+  std::vector<Vec2> force;
+  std::vector<Vec2> velocity;
+
+  explicit Grid(const GridGeometry& geometry_in = {});
+  void reset();
+};
+
+}  // namespace runout::core

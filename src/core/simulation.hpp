@@ -1,0 +1,108 @@
+#pragma once
+// The Eulerian-Lagrangian solver: a fixed grid, material points carrying the state, one explicit
+// step at a time (ARCHITECTURE.md, "The core"; docs/theory.md, "The material point method").
+//
+//   Simulation sim(scene);
+//   sim.form_initial_state();          // K0 (or gravity) stress + damped relaxation, gate closed
+//   while (sim.time() < end) sim.step();
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/boundary.hpp"
+#include "core/grid.hpp"
+#include "core/points.hpp"
+#include "core/transfer.hpp"
+#include "domain/scene.hpp"
+
+namespace runout::core {
+
+// The run cannot go on (a non-finite value, a point leaving the grid, an inverted element).
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Energies {           // J per metre of width
+  double kinetic = 0.0;
+  double potential = 0.0;   // relative to the state at release
+  double elastic = 0.0;     // stored elastic energy
+  double internal_work = 0.0;      // cumulative stress power since release (elastic + plastic)
+  double plastic_dissipation = 0.0;  // internal_work - (elastic - elastic at release)
+  double contact_dissipation = 0.0;  // removed by walls and base since release
+  double gravity_work = 0.0;         // = -potential
+  double residual = 0.0;             // energy lost by the discretisation (transfers, damping)
+};
+
+struct RelaxationReport {
+  int n_steps = 0;
+  double out_of_balance = 0.0;    // sum |unbalanced nodal force| / sum |nodal weight|
+  double tolerance = 0.0;
+  bool converged = false;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const domain::Scene& scene);
+
+  RelaxationReport form_initial_state();
+  // One explicit step; returns the time step used.
+  double step();
+
+  double time() const { return time_; }
+  long n_steps() const { return n_steps_; }
+  double max_speed() const { return max_speed_; }
+  double time_step_estimate() const;
+  // |sum of nodal masses - sum of point masses| / point mass, at the last points-to-grid transfer.
+  double grid_mass_error() const { return grid_mass_error_; }
+  Energies energies() const;
+
+  const Points& points() const { return points_; }
+  const Grid& grid() const { return grid_; }
+  const domain::Scene& scene() const { return scene_; }
+  const std::vector<WallState>& walls() const { return boundaries_.walls(); }
+  double initial_volume() const { return initial_volume_; }
+  double total_mass() const { return total_mass_; }
+  // The material whose law a point follows now (its own, or the weak base layer's).
+  int active_material(std::size_t p) const;
+
+  // For verification tests: points added by hand instead of seeded zones, then prepared.
+  Points& mutable_points() { return points_; }
+  void set_gravity(const Vec2& gravity) { gravity_ = gravity; }
+  // A wall moving along its inward normal (m/s; negative: away from the material).
+  void set_wall_normal_velocity(const std::string& name, double velocity);
+
+ private:
+  void seed_zones();
+  void assign_initial_stress();
+  void compute_grid_velocities(double dt, bool relaxing, double* out_of_balance);
+  void update_stress(double dt);
+  void check_points() const;
+  void mark_release();
+
+  domain::Scene scene_;
+  Grid grid_;
+  Points points_;
+  Boundaries boundaries_;
+  Kernels kernels_;
+  Workspace work_;
+  Vec2 gravity_;
+  bool apic_ = true;
+  bool usl_ = true;
+  bool fbar_ = true;
+  double cfl_ = 0.3;
+  double wave_speed_ = 0.0;      // largest p-wave speed of the materials, m/s
+  double time_ = 0.0;
+  long n_steps_ = 0;
+  double max_speed_ = 0.0;
+  double grid_mass_error_ = 0.0;
+  double total_mass_ = 0.0;
+  double initial_volume_ = 0.0;
+  double internal_work_ = 0.0;
+  double potential_at_release_ = 0.0;
+  double elastic_at_release_ = 0.0;
+  double kinetic_at_release_ = 0.0;
+  bool recording_ = false;       // after release: energies and wall forces are accounted
+};
+
+}  // namespace runout::core

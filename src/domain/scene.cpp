@@ -1,0 +1,159 @@
+#include "domain/scene.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace runout::domain {
+namespace {
+
+constexpr double infinite_friction = std::numeric_limits<double>::infinity();
+
+std::string degrees(double radians) {
+  std::ostringstream text;
+  text << std::round(radians * 180.0 / M_PI * 100.0) / 100.0 << " deg";
+  return text.str();
+}
+
+// C2009 para. 21: the base is no-slip and the material next to it is weakened to the basal friction
+// angle and cohesion, so that it shears there instead of at the wall.
+Material weakened_copy(const Material& material, const config::BaseConfig& base) {
+  Material weak = material;
+  weak.name = material.name + " (weak base layer)";
+  if (auto* mc = std::get_if<MohrCoulomb>(&weak.model)) {
+    mc->friction_angle = base.friction_angle;
+    mc->residual_friction_angle = base.friction_angle;
+    mc->cohesion = base.layer_cohesion;
+    mc->residual_cohesion = base.layer_cohesion;
+    mc->dilatancy_angle = std::min(mc->dilatancy_angle, base.friction_angle);
+    mc->residual_dilatancy_angle = std::min(mc->residual_dilatancy_angle, base.friction_angle);
+    mc->tension_cutoff = std::min(mc->tension_cutoff, base.layer_cohesion / std::tan(std::max(base.friction_angle, 1e-6)));
+  }
+  return weak;
+}
+
+Scene build_step_collapse(const config::SiteConfig& site) {
+  Scene scene;
+  scene.config = site;
+  scene.gravity = Vec2(0.0, -site.solver.gravity);
+  const auto& step = site.step;
+  scene.height_initial = step.height;
+  scene.length_initial = step.height / step.aspect_ratio;
+  const double width = scene.length_initial;
+
+  // The gate and the back wall lie on grid lines: the cell size is rounded so that the column is a
+  // whole number of cells wide (ARCHITECTURE.md, "Base and walls").
+  const int cells_across = std::max(1, static_cast<int>(std::lround(width / site.grid.cell_size)));
+  const double h = width / cells_across;
+  const double domain_length = step.domain_length > 0.0 ? step.domain_length : width + 2.0 * step.height;
+  if (domain_length < width + 2.0 * h) {
+    throw config::ConfigError(site.file, 0, "step.domain_length_m",
+                              "must leave at least two cells beyond the column (>= " +
+                                  std::to_string(width + 2.0 * h) + " m)");
+  }
+  scene.grid.origin = Vec2::Zero();
+  scene.grid.cell_size = h;
+  scene.grid.n_cells_x = static_cast<int>(std::ceil(domain_length / h - 1e-9));
+  scene.grid.n_cells_z = static_cast<int>(std::ceil(1.05 * step.height / h)) + 2;
+  scene.grid.shape = site.grid.shape;
+  scene.grid.points_per_cell = site.grid.points_per_cell;
+  scene.grid.seeding = site.grid.seeding;
+
+  for (const auto& material_file : site.materials) scene.materials.push_back(make_material(material_file));
+  Zone column;
+  column.name = "column";
+  column.material = 0;
+  column.polygon.vertices = {{0.0, 0.0}, {width, 0.0}, {width, step.height}, {0.0, step.height}};
+  scene.zones.push_back(column);
+
+  const double length = scene.grid.n_cells_x * h;
+  Wall back{.name = "back wall", .axis = 0, .position = 0.0, .material_side = +1};
+  if (site.walls.back_friction_angle > 0.0) {
+    back.kind = WallKind::contact;
+    back.friction_coefficient = std::tan(site.walls.back_friction_angle);
+  }
+  Wall gate{.name = "gate", .axis = 0, .position = width, .material_side = -1,
+            .removal_time = site.walls.gate_removal_time};
+  Wall end{.name = "end wall", .axis = 0, .position = length, .material_side = -1};
+  Wall base{.name = "base", .axis = 1, .position = 0.0, .material_side = +1, .kind = WallKind::contact};
+  if (site.base.model == config::BaseModel::coulomb) {
+    base.friction_coefficient = std::tan(site.base.friction_angle);
+  } else {
+    base.friction_coefficient = infinite_friction;
+    scene.weak_layer.active = true;
+    scene.weak_layer.top = site.base.layer_cells * h;
+    const int n_materials = static_cast<int>(scene.materials.size());
+    for (int id = 0; id < n_materials; ++id) {
+      scene.weak_layer.weakened_of.push_back(static_cast<int>(scene.materials.size()));
+      scene.materials.push_back(weakened_copy(scene.materials[id], site.base));
+    }
+  }
+  scene.walls = {back, gate, end, base};
+  scene.terrain.points = {{0.0, scene.grid.n_cells_z * h}, {0.0, 0.0}, {length, 0.0},
+                          {length, scene.grid.n_cells_z * h}};
+
+  const auto& grid_name = site.grid.shape == config::ShapeFunction::bspline2 ? "quadratic B-spline" : "linear";
+  auto& physics = scene.physics;
+  physics.active.push_back(std::string("momentum balance: explicit material point method, ") + grid_name +
+                           " shape functions, " + (site.solver.scheme == config::TransferScheme::usl ? "USL" : "MUSL") +
+                           ", " + (site.solver.transfer == config::VelocityTransfer::apic ? "APIC" : "PIC") + " transfer");
+  const auto& material = scene.materials.front();
+  if (const auto* mc = std::get_if<MohrCoulomb>(&material.model)) {
+    physics.active.push_back("Mohr-Coulomb elastoplasticity of '" + material.name + "' (phi = " +
+                             degrees(mc->friction_angle) + ", psi = " + degrees(mc->dilatancy_angle) +
+                             ", tension cut-off)");
+    if (mc->softening_plastic_strain > 0.0) {
+      physics.active.push_back("strain softening of phi and c");
+    } else {
+      physics.left_out.emplace_back("strain softening", "the material has no [material.softening]");
+    }
+  } else {
+    physics.active.push_back("linear elasticity of '" + material.name + "'");
+  }
+  physics.active.push_back("objective stress update (polar decomposition, C2009 eqs. 6-8)");
+  if (site.solver.fbar) physics.active.push_back("F-bar (cell-averaged volume change)");
+  physics.active.push_back(site.base.model == config::BaseModel::coulomb
+                               ? "Coulomb friction on the base (phi_b = " + degrees(site.base.friction_angle) + ")"
+                               : "no-slip base with a weakened layer " + std::to_string(site.base.layer_cells) +
+                                     " cell(s) thick (phi_b = " + degrees(site.base.friction_angle) + ")");
+  physics.active.push_back(back.kind == WallKind::mirror ? "free-slip back wall (mirror)" : "Coulomb back wall");
+  physics.active.push_back(std::string(site.initial.method == config::InitialStress::k0 ? "K0" : "gravity") +
+                           " initial stress, then damped relaxation with the gate closed");
+  physics.active.push_back("gate removed at t = " + std::to_string(site.walls.gate_removal_time) + " s");
+  physics.left_out.emplace_back("pore pressure", "no water table or saturated zone in the scene");
+  physics.left_out.emplace_back("erodible layers", "no erodible zone in the scene");
+  physics.left_out.emplace_back("terrain contact", "flat laboratory base on a grid line");
+  return scene;
+}
+
+}  // namespace
+
+Material make_material(const config::MaterialConfig& file) {
+  Material material;
+  material.name = file.name;
+  material.source = file.source;
+  material.density = file.density;
+  if (file.model == config::ConstitutiveKind::linear_elastic) {
+    material.model = LinearElastic{file.youngs_modulus, file.poisson_ratio};
+    material.k0 = file.k0 > 0.0 ? file.k0 : file.poisson_ratio / (1.0 - file.poisson_ratio);
+    return material;
+  }
+  MohrCoulomb mc = make_mohr_coulomb(file.youngs_modulus, file.poisson_ratio, file.cohesion, file.friction_angle,
+                                     file.dilatancy_angle, file.tension_cutoff);
+  if (file.softening) {
+    mc.residual_cohesion = file.residual_cohesion;
+    mc.residual_friction_angle = file.residual_friction_angle;
+    mc.residual_dilatancy_angle = file.residual_dilatancy_angle;
+    mc.softening_plastic_strain = file.softening_plastic_strain;
+  }
+  material.model = mc;
+  // Jaky's at-rest coefficient unless the file gives one.
+  material.k0 = file.k0 > 0.0 ? file.k0 : 1.0 - std::sin(file.friction_angle);
+  return material;
+}
+
+Scene build_scene(const config::SiteConfig& site) {
+  if (site.kind == "step_collapse") return build_step_collapse(site);
+  throw config::ConfigError(site.file, 0, "site.kind", "unknown scene kind '" + site.kind + "'");
+}
+
+}  // namespace runout::domain

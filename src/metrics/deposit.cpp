@@ -1,0 +1,76 @@
+#include "metrics/deposit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace runout::metrics {
+namespace {
+
+// Half the side of the square a point stands for (its area is its current volume per metre).
+double half_size(const core::Points& points, std::size_t p) { return 0.5 * std::sqrt(points.volume(p)); }
+
+}  // namespace
+
+DepositProfile deposit_profile(const core::Points& points, double x_min, double bin_width, int n_bins, double z_base) {
+  DepositProfile profile;
+  profile.x_min = x_min;
+  profile.bin_width = bin_width;
+  profile.thickness.assign(static_cast<std::size_t>(n_bins), 0.0);
+  profile.surface.assign(static_cast<std::size_t>(n_bins), 0.0);
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const int bin = static_cast<int>(std::floor((points.x[p].x() - x_min) / bin_width));
+    if (bin < 0 || bin >= n_bins) continue;
+    profile.thickness[bin] += points.volume(p) / bin_width;
+    profile.surface[bin] = std::max(profile.surface[bin], points.x[p].y() + half_size(points, p) - z_base);
+  }
+  return profile;
+}
+
+Fronts fronts(const core::Points& points, const DepositProfile& profile, double threshold_thickness) {
+  Fronts result;
+  result.front = profile.x_min;
+  result.farthest = -std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, double>> x_mass;
+  x_mass.reserve(points.size());
+  double total_mass = 0.0;
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const double edge = points.x[p].x() + half_size(points, p);
+    result.farthest = std::max(result.farthest, edge);
+    x_mass.emplace_back(points.x[p].x(), points.mass[p]);
+    total_mass += points.mass[p];
+    const int bin = static_cast<int>(std::floor((points.x[p].x() - profile.x_min) / profile.bin_width));
+    if (bin >= 0 && bin < static_cast<int>(profile.thickness.size()) && profile.thickness[bin] > threshold_thickness) {
+      result.front = std::max(result.front, edge);
+    }
+  }
+  std::sort(x_mass.begin(), x_mass.end());
+  double behind = 0.0;
+  for (const auto& [x, m] : x_mass) {
+    behind += m;
+    if (behind >= 0.99 * total_mass) {
+      result.mass99 = x;
+      break;
+    }
+  }
+  return result;
+}
+
+double arrest_time(const std::vector<double>& times, const std::vector<double>& front, double advance,
+                   double window) {
+  if (times.empty()) return std::numeric_limits<double>::quiet_NaN();
+  // Scan backwards with the farthest front reached from each sample on: the arrest is the first
+  // sample of the final run of samples from which the front never advances by `advance`.
+  double farthest_ahead = front.back();
+  std::size_t first_still = times.size();
+  for (std::size_t k = times.size(); k-- > 0;) {
+    farthest_ahead = std::max(farthest_ahead, front[k]);
+    if (farthest_ahead - front[k] >= advance) break;
+    first_still = k;
+  }
+  if (times.back() - times[first_still] < window) return std::numeric_limits<double>::quiet_NaN();
+  return times[first_still];
+}
+
+}  // namespace runout::metrics

@@ -1,0 +1,70 @@
+#pragma once
+// What a run reports over time and at its end (ARCHITECTURE.md, "What a run reports").
+#include <string>
+#include <vector>
+
+#include "core/simulation.hpp"
+#include "metrics/deposit.hpp"
+
+namespace runout::metrics {
+
+struct Sample {
+  double time = 0.0;         // s
+  long step = 0;
+  double time_step = 0.0;    // s
+  Fronts fronts;
+  double max_speed = 0.0;    // m/s
+  core::Energies energies;
+  double static_area = 0.0;  // m2, points slower than the flowing threshold
+  double flowing_area = 0.0; // m2
+  double total_volume = 0.0; // m2, sum of point volumes (per metre of width)
+  double grid_mass_error = 0.0;
+};
+
+// Final numbers (metrics.json), SI units; normalised forms as in C2009 Table 1.
+struct Summary {
+  double aspect_ratio = 0.0;
+  double H_ini = 0.0, L_ini = 0.0;      // m
+  double L_fin = 0.0, delta_L = 0.0;    // m
+  double H_fin = 0.0;                   // m, largest final thickness
+  double H_fin_back_wall = 0.0;         // m, final thickness in the first cell at the back wall
+  double t_fin = 0.0;                   // s, NaN when the front had not stopped by the end
+  double t_c = 0.0;                     // s, sqrt(H_ini / g)
+  double front_mass99 = 0.0, farthest_point = 0.0;  // m
+  double mass_relative_change = 0.0;
+  double volume_relative_change = 0.0;  // sum of point volumes against the initial
+  double deposit_area_relative_change = 0.0;  // area under the final surface against the initial
+  double max_energy_residual = 0.0;     // J/m, largest |residual| over the run
+  double gravity_work = 0.0;            // J/m at the end
+  double max_grid_mass_error = 0.0;
+  long n_points = 0, n_cells = 0, n_steps = 0;
+  std::string stop_reason;
+};
+
+class Recorder {
+ public:
+  Recorder(const core::Simulation& simulation);
+
+  void sample(const core::Simulation& simulation, double time_step);
+  // The run may stop: the front has arrested (still for the arrest window) and every point has
+  // been slower than the stop speed for the stop window (ARCHITECTURE.md, "Front and stop").
+  bool arrested() const;
+  Summary summary(const core::Simulation& simulation, const std::string& stop_reason) const;
+  DepositProfile profile(const core::Simulation& simulation) const;
+
+  const std::vector<Sample>& samples() const { return samples_; }
+  double t_c() const { return t_c_; }
+
+ private:
+  double arrest_time() const;
+  config::MetricsConfig settings_;
+  double H_ini_ = 0.0, L_ini_ = 0.0, gravity_ = 9.81, t_c_ = 0.0;
+  double x_min_ = 0.0, bin_width_ = 0.0;
+  int n_bins_ = 0;
+  double z_base_ = 0.0;
+  double initial_mass_ = 0.0;
+  double initial_volume_ = 0.0;
+  std::vector<Sample> samples_;
+};
+
+}  // namespace runout::metrics
