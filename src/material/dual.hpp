@@ -69,6 +69,17 @@ struct Dual {
     for (int i = 0; i < N; ++i) r.grad[i] = a.grad[i] * slope;
     return r;
   }
+  // Both at once: two library calls instead of the four of sin() and cos() apart.
+  friend void sine_and_cosine(const Dual& a, Dual& sine, Dual& cosine) {
+    const double s = std::sin(a.value);
+    const double c = std::cos(a.value);
+    sine = Dual(s);
+    cosine = Dual(c);
+    for (int i = 0; i < N; ++i) {
+      sine.grad[i] = a.grad[i] * c;
+      cosine.grad[i] = -a.grad[i] * s;
+    }
+  }
   friend Dual cos(const Dual& a) {
     Dual r(std::cos(a.value));
     const double slope = -std::sin(a.value);
@@ -76,6 +87,11 @@ struct Dual {
     return r;
   }
 };
+
+inline void sine_and_cosine(double a, double& sine, double& cosine) {
+  sine = std::sin(a);
+  cosine = std::cos(a);
+}
 
 inline double value_of(double x) { return x; }
 template <int N>

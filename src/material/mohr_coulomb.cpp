@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace runout {
 
@@ -30,9 +32,39 @@ struct Elasticity {
 };
 
 Elasticity elasticity_of(const MohrCoulomb& m) {
-  const double lambda = lame_lambda(m.youngs_modulus, m.poisson_ratio);
-  const double two_g = 2.0 * shear_modulus(m.youngs_modulus, m.poisson_ratio);
-  return {lambda, two_g};
+  const double two_g = m.youngs_modulus / (1.0 + m.poisson_ratio);  // 2G = E / (1 + nu)
+  return {two_g * m.poisson_ratio / (1.0 - 2.0 * m.poisson_ratio), two_g};  // lambda = 2G nu / (1 - 2 nu)
+}
+
+// sin and cos of a material's own angle, remembered per thread. A run has a handful of
+// materials whose angles come round at every call, and sin/cos is a third of the cost of an
+// elastic update otherwise. Only the initial and residual angles go in (angles inside the
+// softening range vary from point to point and would only evict them); the values are exactly
+// std::sin and std::cos, so results do not depend on the memo.
+struct SineCosine {
+  double sine;
+  double cosine;
+};
+
+SineCosine material_angle_sine_cosine(double angle) {
+  struct Entry {
+    double angle;
+    SineCosine value;
+  };
+  constexpr int n_entries = 8;
+  thread_local std::array<Entry, n_entries> memo = [] {
+    std::array<Entry, n_entries> empty{};
+    for (Entry& entry : empty) entry.angle = std::numeric_limits<double>::quiet_NaN();  // matches nothing
+    return empty;
+  }();
+  thread_local int next_slot = 0;
+  for (const Entry& entry : memo) {
+    if (entry.angle == angle) return entry.value;
+  }
+  const SineCosine value{std::sin(angle), std::cos(angle)};
+  memo[next_slot] = {angle, value};
+  next_slot = (next_slot + 1) % n_entries;
+  return value;
 }
 
 bool softens(const MohrCoulomb& m) { return m.softening_plastic_strain > 0.0; }
@@ -57,21 +89,31 @@ Scalar softening_fraction(const MohrCoulomb& m, const Scalar& eps_p) {
 
 template <class Scalar>
 Strength<Scalar> strength_of(const MohrCoulomb& m, const Scalar& eps_p) {
-  using std::cos;
+  using detail::sine_and_cosine;
   using std::sin;
   const Scalar fraction = softening_fraction(m, eps_p);
   const Scalar cohesion = m.cohesion + (m.residual_cohesion - m.cohesion) * fraction;
   const Scalar phi = m.friction_angle + (m.residual_friction_angle - m.friction_angle) * fraction;
+  const Scalar psi = m.dilatancy_angle + (m.residual_dilatancy_angle - m.dilatancy_angle) * fraction;
+  const bool psi_zero = m.dilatancy_angle == 0.0 && m.residual_dilatancy_angle == 0.0;  // the usual case
   Strength<Scalar> s;
-  s.sin_phi = sin(phi);
-  const Scalar cohesion_cos_phi = cohesion * cos(phi);
-  s.cohesion_term = 2.0 * cohesion_cos_phi;
-  // psi = 0 throughout is the common case: spare the sine.
-  if (m.dilatancy_angle == 0.0 && m.residual_dilatancy_angle == 0.0) {
-    s.sin_psi = Scalar(0.0);
+  Scalar cos_phi;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    if (fraction == 0.0 || fraction == 1.0) {
+      const SineCosine friction = material_angle_sine_cosine(phi);
+      s.sin_phi = friction.sine;
+      cos_phi = friction.cosine;
+      s.sin_psi = psi_zero ? 0.0 : material_angle_sine_cosine(psi).sine;
+    } else {
+      sine_and_cosine(phi, s.sin_phi, cos_phi);
+      s.sin_psi = psi_zero ? 0.0 : sin(psi);
+    }
   } else {
-    s.sin_psi = sin(m.dilatancy_angle + (m.residual_dilatancy_angle - m.dilatancy_angle) * fraction);
+    sine_and_cosine(phi, s.sin_phi, cos_phi);
+    s.sin_psi = psi_zero ? Scalar(0.0) : sin(psi);
   }
+  const Scalar cohesion_cos_phi = cohesion * cos_phi;
+  s.cohesion_term = 2.0 * cohesion_cos_phi;
   s.tension = Scalar(m.tension_cutoff);
   if (value_of(s.sin_phi) > 0.0) s.tension = smaller_of(s.tension, Scalar(cohesion_cos_phi / s.sin_phi));
   return s;
