@@ -1,0 +1,43 @@
+// PNG files (io/png_file.hpp): a pattern written and read back pixel for pixel (8-bit PNG is
+// lossless).
+#include "io/png_file.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "io/output_error.hpp"
+#include "unit/io/temporary_folder.hpp"
+
+namespace runout::io {
+namespace {
+
+using testing::read_whole_file;
+using testing::TemporaryFolder;
+
+TEST(PngFile, APatternRoundTripsExactly) {
+  TemporaryFolder folder;
+  RgbImage image(7, 5, Rgb{255, 255, 255});
+  for (int y = 0; y < 5; ++y) {
+    for (int x = 0; x < 7; ++x) {
+      image.set(x, y, Rgb{static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(50 * y), 7});
+    }
+  }
+  write_png_atomically(folder / "pattern.png", image);
+  EXPECT_EQ(read_whole_file(folder / "pattern.png").substr(1, 3), "PNG");  // the PNG signature
+  const RgbImage read = read_png(folder / "pattern.png");
+  ASSERT_EQ(read.width(), 7);
+  ASSERT_EQ(read.height(), 5);
+  EXPECT_EQ(read.bytes(), image.bytes());
+  EXPECT_EQ(folder.entries(), std::vector<std::string>{"pattern.png"});
+}
+
+TEST(PngFile, ReadingSomethingElseIsAnError) {
+  TemporaryFolder folder;
+  EXPECT_THROW(read_png(folder / "missing.png"), OutputError);
+  std::ofstream(folder / "fake.png") << "not a png";
+  EXPECT_THROW(read_png(folder / "fake.png"), OutputError);
+}
+
+}  // namespace
+}  // namespace runout::io
