@@ -191,7 +191,7 @@ PrincipalReturn<Scalar> return_to_admissible(const Principal<Scalar>& tr, const 
   const Scalar dn_major = 2.0 * lambda * sin_psi + two_g * p_psi;
   const Scalar dn_middle = 2.0 * lambda * sin_psi;
   const Scalar dn_minor = 2.0 * lambda * sin_psi - two_g * q_psi;
-  // a13 . D n13 = 4 G (1 + sin phi sin psi / 3) + 4 K sin phi sin psi (de Souza Neto et al. 2008, eq. 8.63)
+  // a13 . D n13 = 4 G (1 + sin phi sin psi / 3) + 4 K sin phi sin psi (de Souza Neto et al. 2008, Box 8.4)
   const Scalar main_modulus = 4.0 * lambda * sin_phi * sin_psi + 2.0 * two_g * (1.0 + sin_phi * sin_psi);
 
   // Main plane (de Souza Neto et al. 2008, Box 8.4): one multiplier from f13 = 0.

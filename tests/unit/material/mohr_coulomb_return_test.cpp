@@ -50,8 +50,12 @@ struct Case {
 
 // Runs the case for every position of yy and checks the returned tensor against X in the frame
 // of the trial.
-void expect_return(const MohrCoulomb& model, const Hooke& hooke, const Case& c, const Sym3& sigma_n,
-                   double eps_n = 0.0, double expected_eps_p = -1.0) {
+void expect_return(const MohrCoulomb& model, const Hooke& hooke, const Case& c, const Sym3& sigma_n) {
+  // The equivalent plastic strain by its definition (docs/theory.md): sqrt(2 de : de), de the
+  // deviator of C^-1 (trial - X).
+  const Eigen::Vector3d plastic_strain = hooke.compliance(Eigen::Vector3d(c.trial - c.returned));
+  const Eigen::Vector3d deviator = plastic_strain - plastic_strain.mean() * Eigen::Vector3d::Ones();
+  const double expected_eps_p = std::sqrt(2.0 * deviator.squaredNorm());
   // Rounding of the construction and of the update: a few ulps of the largest stress, 1e-10 of it.
   const double tolerance = 1e-10 * (c.trial.cwiseAbs().maxCoeff() + 1e5);
   for (int position = 0; position < 3; ++position) {
@@ -59,18 +63,19 @@ void expect_return(const MohrCoulomb& model, const Hooke& hooke, const Case& c, 
     const Sym3 trial = test::tensor_from_principal(c.trial, position, theta);
     const Sym3 expected = test::tensor_from_principal(c.returned, position, theta);
     const Sym3 d_eps = hooke.compliance(trial - sigma_n);
-    const UpdateWithTangent result = update_with_tangent(model, {sigma_n, eps_n}, d_eps);
+    const UpdateWithTangent result = update_with_tangent(model, {sigma_n, 0.0}, d_eps);
     SCOPED_TRACE(std::string("region ") + to_string(c.region) + ", yy at position " + std::to_string(position));
     EXPECT_EQ(result.region, c.region);
     EXPECT_NEAR(result.state.sigma.xx, expected.xx, tolerance);
     EXPECT_NEAR(result.state.sigma.zz, expected.zz, tolerance);
     EXPECT_NEAR(result.state.sigma.xz, expected.xz, tolerance);
     EXPECT_NEAR(result.state.sigma.yy, expected.yy, tolerance);
-    const MaterialState plain = update(model, {sigma_n, eps_n}, d_eps);  // the update without tangent agrees
+    const MaterialState plain = update(model, {sigma_n, 0.0}, d_eps);  // the update without tangent agrees
     EXPECT_EQ(plain.sigma.xx, result.state.sigma.xx);
     EXPECT_EQ(plain.sigma.yy, result.state.sigma.yy);
     EXPECT_EQ(plain.eps_p, result.state.eps_p);
-    if (expected_eps_p >= 0.0) EXPECT_NEAR(result.state.eps_p, expected_eps_p, 1e-12 * expected_eps_p);
+    // Rounding of the construction; the floor, 1e-14, is far below any strain the stresses here give (~1e-6).
+    EXPECT_NEAR(result.state.eps_p, expected_eps_p, 1e-9 * expected_eps_p + 1e-14);
     // Admissible at the scale c cos(phi) + |p| (p the mean stress).
     const double scale = model.cohesion * std::cos(model.friction_angle) + std::abs(result.state.sigma.trace() / 3.0);
     EXPECT_LE(yield_function(model, result.state), 1e-10 * scale);

@@ -67,7 +67,9 @@ void check_tangents(const test::MaterialParameters& parameters, double eps_new_l
       // The sample's own return and plastic strain (1e-9: rounding of the construction).
       const Sym3 expected = test::tensor_from_principal(s.returned, 0, 0.0);
       EXPECT_NEAR(result.state.sigma.trace(), expected.trace(), 1e-9 * 100e3);
-      if (parameters.softening_plastic_strain > 0.0) EXPECT_NEAR(result.state.eps_p, eps_new, 1e-9 * eps_new);
+      if (parameters.softening_plastic_strain > 0.0) {
+        EXPECT_NEAR(result.state.eps_p, eps_new, 1e-9 * eps_new);
+      }
       const Eigen::Matrix4d numerical = finite_difference_tangent(model, state, d_eps, 1e-8);
       const double size = std::max(result.tangent.cwiseAbs().maxCoeff(), numerical.cwiseAbs().maxCoeff());
       worst = std::max(worst, (result.tangent - numerical).cwiseAbs().maxCoeff() / size);

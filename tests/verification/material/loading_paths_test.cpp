@@ -92,7 +92,9 @@ TEST(LoadingPaths, UniaxialTensionMeetsTheCutOffOrTheCone) {
         if (result.region == ReturnRegion::tension_edge) ++n_edge;
       }
     }
-    if (cutoff < cone_strength) EXPECT_GT(n_edge, 100);
+    if (cutoff < cone_strength) {
+      EXPECT_GT(n_edge, 100);
+    }
   }
 }
 
