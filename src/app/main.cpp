@@ -1,2 +1,45 @@
-// The `runout` command line (being written).
-int main() { return 0; }
+// The `runout` command line.
+//
+//   runout run sites/step_collapse -o out/step          # simulate, write OUT (see docs/)
+//   runout run sites/step_collapse --set step.aspect_ratio=10 --set grid.cell_size_m=0.01
+//   runout check sites/step_collapse                    # validate and say what would run
+//
+// Exit status: 0 done; 2 bad input (file, line, key and what is allowed are printed; nothing is
+// written); 3 the simulation could not go on (the reason is printed and logged); 130 interrupted.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "config/site_config.hpp"
+
+int main(int argc, char** argv) {
+  using namespace runout::app;
+  CLI::App cli{"runout: rock avalanches and granular flows on a fixed grid with material points (MPM)"};
+  cli.set_version_flag("--version", version_text());
+  cli.require_subcommand(1);
+
+  RunOptions run;
+  auto* run_command = cli.add_subcommand("run", "Simulate a site and write its outputs");
+  run_command->add_option("SITE", run.site, "Site folder (holding site.toml) or a .toml file")->required();
+  run_command->add_option("-o,--output", run.output, "Output folder (default: out/<site name>)");
+  run_command->add_option("--set", run.overrides, "Override a site key: KEY=VALUE, e.g. step.height_m=1.0")
+      ->take_all();
+  run_command->add_flag("--overwrite", run.overwrite, "Replace the outputs of an earlier run in OUT");
+  run_command->add_flag("-q,--quiet", run.quiet, "No progress on stderr");
+
+  CheckOptions check;
+  auto* check_command = cli.add_subcommand("check", "Validate a site and print what would run");
+  check_command->add_option("SITE", check.site, "Site folder (holding site.toml) or a .toml file")->required();
+  check_command->add_option("--set", check.overrides, "Override a site key: KEY=VALUE")->take_all();
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int status = cli.exit(error);
+    return status == 0 ? 0 : 2;
+  }
+  run.command_line = join_arguments(argc, argv);
+  if (*run_command) return run_site(run);
+  if (*check_command) return check_site(check);
+  return 2;
+}

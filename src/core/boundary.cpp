@@ -6,78 +6,26 @@
 namespace runout::core {
 namespace {
 
-// The nodes on one grid line normal to `axis`, as (i, j) for line index `line` and the running index.
-template <class Visit>
-void for_line(const GridGeometry& grid, int axis, int line, Visit&& visit) {
-  if (axis == 0) {
-    for (int j = -GridGeometry::ghost; j <= grid.n_cells_z + GridGeometry::ghost; ++j) visit(grid.node(line, j));
-  } else {
-    for (int i = -GridGeometry::ghost; i <= grid.n_cells_x + GridGeometry::ghost; ++i) visit(grid.node(i, line));
-  }
+int n_along(const GridGeometry& grid, int axis) { return axis == 0 ? grid.n_nodes_z() : grid.n_nodes_x(); }
+
+// The node at distance `offset` lines from the wall (towards the material for offset > 0), at
+// position `along` (0-based, ghosts included) along the wall.
+int node_at(const GridGeometry& grid, const WallState& state, int offset, int along) {
+  const int line = state.node_line + state.wall.material_side * offset;
+  const int a = along - GridGeometry::ghost;
+  return state.wall.axis == 0 ? grid.node(line, a) : grid.node(a, line);
 }
 
-Vec2 reflect(const Vec2& v, int axis) {
-  Vec2 r = v;
-  r[axis] = -r[axis];
+// The image of a vector: the normal component changes sign, the tangential one keeps it (or
+// changes it too, for a no-slip wall).
+Vec2 image(const Vec2& v, int axis, double tangent_sign) {
+  Vec2 r;
+  r[axis] = -v[axis];
+  r[1 - axis] = tangent_sign * v[1 - axis];
   return r;
 }
 
-// The image of the material beyond a mirror wall adds, at each real node, what the real material
-// gives the node's mirror image beyond the wall. In three passes over all mirror walls (fold the
-// ghosts onto the real nodes; double the wall lines; copy the images back into the ghosts), so
-// that two walls two or more cells apart each see the other's contributions. Closer walls (a
-// column one cell wide) would also need images of images; they are not modelled.
-template <class Quantity>
-void for_mirror_pairs(const std::vector<WallState>& walls, const GridGeometry& geometry, Quantity&& quantity) {
-  for (const auto& state : walls) {
-    if (!state.active || state.wall.kind != domain::WallKind::mirror) continue;
-    const int axis = state.wall.axis;
-    const int side = state.wall.material_side;
-    const int n_along = axis == 0 ? geometry.n_nodes_z() : geometry.n_nodes_x();
-    for (int k = 1; k <= GridGeometry::ghost; ++k) {
-      const int ghost_line = state.node_line - side * k;
-      const int real_line = state.node_line + side * k;
-      for (int along = 0; along < n_along; ++along) {
-        const int a = along - GridGeometry::ghost;
-        const int ghost_node = axis == 0 ? geometry.node(ghost_line, a) : geometry.node(a, ghost_line);
-        const int real_node = axis == 0 ? geometry.node(real_line, a) : geometry.node(a, real_line);
-        quantity(ghost_node, real_node, axis);
-      }
-    }
-  }
-}
-
-template <bool with_mass_and_force>
-void fold(const std::vector<WallState>& walls, const GridGeometry& geometry, Grid& grid) {
-  for_mirror_pairs(walls, geometry, [&](int ghost_node, int real_node, int axis) {
-    grid.momentum[real_node] += reflect(grid.momentum[ghost_node], axis);
-    if constexpr (with_mass_and_force) {
-      grid.mass[real_node] += grid.mass[ghost_node];
-      grid.force[real_node] += reflect(grid.force[ghost_node], axis);
-    }
-  });
-  // On the wall line the image adds the same mass and tangential momentum and cancels the normal.
-  for (const auto& state : walls) {
-    if (!state.active || state.wall.kind != domain::WallKind::mirror) continue;
-    const int axis = state.wall.axis;
-    for_line(geometry, axis, state.node_line, [&](int node) {
-      grid.momentum[node] *= 2.0;
-      grid.momentum[node][axis] = 0.0;
-      if constexpr (with_mass_and_force) {
-        grid.mass[node] *= 2.0;
-        grid.force[node] *= 2.0;
-        grid.force[node][axis] = 0.0;
-      }
-    });
-  }
-  for_mirror_pairs(walls, geometry, [&](int ghost_node, int real_node, int axis) {
-    grid.momentum[ghost_node] = reflect(grid.momentum[real_node], axis);
-    if constexpr (with_mass_and_force) {
-      grid.mass[ghost_node] = grid.mass[real_node];
-      grid.force[ghost_node] = reflect(grid.force[real_node], axis);
-    }
-  });
-}
+double tangent_sign(const WallState& state) { return std::isfinite(state.wall.friction_coefficient) ? 1.0 : -1.0; }
 
 }  // namespace
 
@@ -93,6 +41,9 @@ Boundaries::Boundaries(const std::vector<domain::Wall>& walls, const GridGeometr
     }
     state.active = true;  // while the initial state forms, every wall holds (a gate is a wall)
     walls_.push_back(state);
+    WallStep step;
+    step.in_contact.assign(static_cast<std::size_t>(n_along(grid, wall.axis)), 0);
+    steps_.push_back(step);
   }
 }
 
@@ -106,44 +57,161 @@ bool Boundaries::update_active(double time) {
   return changed;
 }
 
-void Boundaries::fold_mirrors(Grid& grid) const { fold<true>(walls_, grid_, grid); }
-void Boundaries::fold_mirror_momentum(Grid& grid) const { fold<false>(walls_, grid_, grid); }
+// Calls quantity(ghost_node, real_node, axis, tangent_sign) for every ghost node of every wall
+// position in contact, paired with the real node it images.
+template <class Quantity>
+void Boundaries::for_image_pairs(Quantity&& quantity) const {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& state = walls_[w];
+    if (!state.active) continue;
+    const double sign = tangent_sign(state);
+    for (int along = 0; along < n_along(grid_, state.wall.axis); ++along) {
+      if (!steps_[w].in_contact[along]) continue;
+      for (int k = 1; k <= GridGeometry::ghost; ++k) {
+        quantity(node_at(grid_, state, -k, along), node_at(grid_, state, k, along), state.wall.axis, sign);
+      }
+    }
+  }
+}
 
-void Boundaries::apply_contact(Grid& grid, double dt, bool record) {
-  for (auto& state : walls_) {
-    if (!state.active || state.wall.kind != domain::WallKind::contact) continue;
+// The image adds at each real node what the real material gives the node's mirror image beyond
+// the wall. Three passes over all walls (fold the ghosts onto the real nodes; double the wall
+// lines; copy the image into the ghosts), so that two walls two or more cells apart each see the
+// other's contributions. Closer walls (a column one cell wide) would need images of images, which
+// are not modelled.
+void Boundaries::fold(Grid& grid, double dt) {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& state = walls_[w];
+    auto& step = steps_[w];
+    std::fill(step.in_contact.begin(), step.in_contact.end(), 0);
+    step.contacts.clear();
+    if (!state.active) continue;
     const int axis = state.wall.axis;
     const int side = state.wall.material_side;
+    for (int along = 0; along < n_along(grid_, axis); ++along) {
+      // Normal momentum into the wall after this step's force, on the wall line and beyond.
+      // Relative to the wall, which may move along its inward normal at normal_velocity.
+      double into_wall = 0.0;
+      double mass = 0.0;
+      for (int k = 0; k <= GridGeometry::ghost; ++k) {
+        const int node = node_at(grid_, state, -k, along);
+        into_wall -= side * (grid.momentum[node][axis] + dt * grid.force[node][axis]) -
+                     grid.mass[node] * state.wall.normal_velocity;
+        mass += grid.mass[node];
+      }
+      if (mass <= 0.0) continue;
+      if (state.wall.kind == domain::WallKind::contact && into_wall <= 0.0) continue;  // lifts off
+      step.in_contact[along] = 1;
+      Contact contact;
+      contact.along = along;
+      for (int k = -GridGeometry::ghost; k <= GridGeometry::ghost; ++k) {
+        const int node = node_at(grid_, state, k, along);
+        contact.nodes[k + GridGeometry::ghost] = {node, grid.mass[node], grid.momentum[node] + dt * grid.force[node]};
+      }
+      step.contacts.push_back(contact);
+    }
+  }
+  for_image_pairs([&](int ghost_node, int real_node, int axis, double sign) {
+    grid.mass[real_node] += grid.mass[ghost_node];
+    grid.momentum[real_node] += image(grid.momentum[ghost_node], axis, sign);
+    grid.force[real_node] += image(grid.force[ghost_node], axis, sign);
+  });
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& state = walls_[w];
+    if (!state.active) continue;
+    const int axis = state.wall.axis;
+    const bool no_slip = tangent_sign(state) < 0.0;
+    for (int along = 0; along < n_along(grid_, axis); ++along) {
+      if (!steps_[w].in_contact[along]) continue;
+      const int node = node_at(grid_, state, 0, along);
+      grid.mass[node] *= 2.0;
+      grid.momentum[node] *= 2.0;
+      grid.force[node] *= 2.0;
+      grid.momentum[node][axis] = 0.0;
+      grid.force[node][axis] = 0.0;
+      if (no_slip) {
+        grid.momentum[node][1 - axis] = 0.0;
+        grid.force[node][1 - axis] = 0.0;
+      }
+    }
+  }
+  for_image_pairs([&](int ghost_node, int real_node, int axis, double sign) {
+    grid.mass[ghost_node] = grid.mass[real_node];
+    grid.momentum[ghost_node] = image(grid.momentum[real_node], axis, sign);
+    grid.force[ghost_node] = image(grid.force[real_node], axis, sign);
+  });
+}
+
+void Boundaries::fold_momentum(Grid& grid) const {
+  for_image_pairs([&](int ghost_node, int real_node, int axis, double sign) {
+    grid.momentum[real_node] += image(grid.momentum[ghost_node], axis, sign);
+  });
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& state = walls_[w];
+    if (!state.active) continue;
+    const bool no_slip = tangent_sign(state) < 0.0;
+    for (int along = 0; along < n_along(grid_, state.wall.axis); ++along) {
+      if (!steps_[w].in_contact[along]) continue;
+      const int node = node_at(grid_, state, 0, along);
+      grid.momentum[node] *= 2.0;
+      grid.momentum[node][state.wall.axis] = 0.0;
+      if (no_slip) grid.momentum[node][1 - state.wall.axis] = 0.0;
+    }
+  }
+  for_image_pairs([&](int ghost_node, int real_node, int axis, double sign) {
+    grid.momentum[ghost_node] = image(grid.momentum[real_node], axis, sign);
+  });
+}
+
+void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    auto& state = walls_[w];
+    const auto& step = steps_[w];
+    if (!state.active) continue;
+    const int axis = state.wall.axis;
+    const int side = state.wall.material_side;
+    const int tangent = 1 - axis;
     const double mu = state.wall.friction_coefficient;
     const double wall_speed = state.wall.normal_velocity;
-    double impulse = 0.0;
-    double dissipated = 0.0;
-    for (int k = 0; k <= GridGeometry::ghost; ++k) {
-      for_line(grid_, axis, state.node_line - side * k, [&](int node) {
-        const double m = grid.mass[node];
-        if (m <= 0.0) return;
-        Vec2& v = grid.velocity[node];
-        // Normal component along the inward normal, relative to the (possibly moving) wall.
-        const double v_normal = side * v[axis] - wall_speed;
-        if (v_normal >= 0.0) return;  // separating: no contact force
-        const Vec2 before = v;
-        const double dv_normal = -v_normal;
-        v[axis] = side * wall_speed;
-        const int tangent = 1 - axis;
-        const double v_tangent = v[tangent];
-        if (!std::isfinite(mu) || std::abs(v_tangent) <= mu * dv_normal) {
-          v[tangent] = 0.0;
-        } else {
-          v[tangent] = v_tangent - std::copysign(mu * dv_normal, v_tangent);
+    const bool frictional = state.wall.kind == domain::WallKind::contact && std::isfinite(mu) && mu > 0.0;
+    double total_push = 0.0;
+    for (const auto& contact : step.contacts) {
+      const int wall_node = node_at(grid_, state, 0, contact.along);
+      if (wall_speed != 0.0) {
+        // A moving wall: the wall node moves with it and the image is taken in its frame
+        // (exact for the wall node; O(speed dt) for the nodes inside, so for slow walls).
+        grid.velocity[wall_node][axis] = side * wall_speed;
+        for (int k = 1; k <= GridGeometry::ghost; ++k) {
+          grid.velocity[node_at(grid_, state, -k, contact.along)][axis] += 2.0 * side * wall_speed;
         }
-        impulse += m * dv_normal;
-        dissipated += 0.5 * m * (before.squaredNorm() - v.squaredNorm());
-      });
+      }
+      // The wall's normal impulse on the real material: the change of its normal momentum on the
+      // nodes across the wall (the image conserves the tangential momentum).
+      double push = 0.0;
+      for (const auto& node : contact.nodes) push += side * (node.mass * grid.velocity[node.node][axis] - node.momentum[axis]);
+      push = std::max(0.0, push);
+      total_push += push;
+      if (!frictional) continue;
+      // Coulomb: the tangential impulse is at most mu times the normal one, given to the wall node,
+      // which holds the real material's share and its image's (half of its doubled mass each).
+      const double real_mass = 0.5 * grid.mass[wall_node];
+      if (real_mass <= 0.0) continue;
+      double& v_tangent = grid.velocity[wall_node][tangent];
+      const double dv = std::min(std::abs(v_tangent), mu * push / real_mass);
+      v_tangent -= std::copysign(dv, v_tangent);
     }
-    if (record && dt > 0.0) {
-      state.normal_force = impulse / dt;
-      state.dissipated += dissipated;
+    if (dt > 0.0) state.normal_force = total_push / dt;
+    if (!record) continue;
+    // Kinetic energy the wall removed from the real material: its nodal velocities before the wall
+    // acted against those after.
+    double removed = 0.0;
+    for (const auto& contact : step.contacts) {
+      for (const auto& node : contact.nodes) {
+        if (node.mass <= 0.0) continue;
+        removed += 0.5 * (node.momentum.squaredNorm() / node.mass - node.mass * grid.velocity[node.node].squaredNorm());
+      }
     }
+    state.dissipated += removed;
   }
 }
 

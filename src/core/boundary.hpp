@@ -1,10 +1,16 @@
 #pragma once
-// Rigid walls on grid lines, applied to the grid each step (ARCHITECTURE.md, "Base and walls").
-// - mirror: exact free slip. The grid beyond the wall holds the mirror image of the material, so the
-//   wall node has zero normal velocity and the tangential field is symmetric: nothing sticks.
-// - contact: Coulomb friction. On the wall line and on the ghost nodes beyond it, a normal velocity
-//   into the wall is removed and the tangential velocity is reduced by mu times that normal impulse
-//   (mu infinite: no slip while in contact).
+// Rigid walls on grid lines, applied to the grid each step (ARCHITECTURE.md, "Base and walls";
+// docs/theory.md, "Walls and base").
+//
+// Both kinds extend the grid beyond the wall with the mirror image of the material (the ghost
+// nodes take the image of the nodes inside), so the stress field near a wall is that of a
+// symmetric body and the wall node carries no normal velocity: a wall is exactly free-slip,
+// never sticky, and the stress next to it converges like the stress inside.
+// - mirror: the image is always there (a bilateral, frictionless wall: back wall, gate).
+// - contact: the image is there only where the material pushes into the wall (a unilateral wall:
+//   it lifts off freely), and Coulomb friction acts on the wall nodes: the tangential momentum is
+//   reduced by mu times the normal momentum the wall stopped (mu infinite: no slip, and the image
+//   then moves tangentially against the material so that the velocity vanishes on the wall).
 #include <vector>
 
 #include "core/grid.hpp"
@@ -17,7 +23,7 @@ struct WallState {
   int node_line = 0;             // grid index of the wall line along its axis
   bool active = true;
   double normal_force = 0.0;     // N per metre of width the material exerted on the wall, last step
-  double dissipated = 0.0;       // J per metre, kinetic energy removed by contact, cumulative
+  double dissipated = 0.0;       // J per metre, kinetic energy the wall removed, cumulative
 };
 
 class Boundaries {
@@ -27,19 +33,41 @@ class Boundaries {
 
   // Removes walls whose removal time has come (a gate opening); true when something changed.
   bool update_active(double time);
-  // Mirror walls: fold the image's mass, momentum and force onto the real nodes, and write the
-  // image into the ghost nodes. Call after points-to-grid, before velocities are computed.
-  void fold_mirrors(Grid& grid) const;
-  // Mirror only the momentum (MUSL's second transfer).
-  void fold_mirror_momentum(Grid& grid) const;
-  // Contact walls on the updated velocities; records wall forces and dissipation when dt > 0 and
-  // `record` is set.
-  void apply_contact(Grid& grid, double dt, bool record);
+  // After points-to-grid, before the velocities: decides where contact walls are in contact (the
+  // material's momentum after this step's force, p + dt f, points into the wall) and folds the
+  // image's mass, momentum and force onto the real nodes, writing the image into the ghosts.
+  void fold(Grid& grid, double dt);
+  // MUSL's second transfer: the same image for the momentum only, where fold() found contact.
+  void fold_momentum(Grid& grid) const;
+  // After the velocities v = (p + dt f) / m: moving walls, friction on the contact walls, the wall
+  // forces, and (when `record`) the kinetic energy each wall removed.
+  void apply_wall_velocities(Grid& grid, double dt, bool record);
+
   const std::vector<WallState>& walls() const { return walls_; }
   std::vector<WallState>& walls() { return walls_; }
 
  private:
+  // The nodes across a wall at one position along it where it is in contact (the ghost, the wall
+  // node, the first node inside), as the real material alone had them before the wall acted:
+  // the image's reaction and the energy the wall removes are measured against these.
+  struct NodeBefore {
+    int node = 0;
+    double mass = 0.0;
+    Vec2 momentum = Vec2::Zero();   // p + dt f
+  };
+  struct Contact {
+    int along = 0;
+    NodeBefore nodes[2 * GridGeometry::ghost + 1];
+  };
+  struct WallStep {
+    std::vector<char> in_contact;     // along the wall (index + ghost)
+    std::vector<Contact> contacts;
+  };
+  template <class Quantity>
+  void for_image_pairs(Quantity&& quantity) const;
+
   std::vector<WallState> walls_;
+  std::vector<WallStep> steps_;
   GridGeometry grid_;
 };
 

@@ -117,7 +117,7 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
       const double m = grid_.mass[i];
       grid_.velocity[i] = m > mass_floor ? Vec2((grid_.momentum[i] + dt * grid_.force[i]) / m) : Vec2::Zero();
     }
-    boundaries_.apply_contact(grid_, dt, recording_);
+    boundaries_.apply_wall_velocities(grid_, dt, recording_);
     return;
   }
   // Relaxation: the unbalanced force is the undamped force projected through the walls; local
@@ -127,7 +127,7 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
     const double m = grid_.mass[i];
     v[i] = m > mass_floor ? Vec2((grid_.momentum[i] + dt * grid_.force[i]) / m) : Vec2::Zero();
   }
-  boundaries_.apply_contact(grid_, dt, false);
+  boundaries_.apply_wall_velocities(grid_, dt, false);
   const double alpha = scene_.config.initial.damping;
   double unbalanced = 0.0;
   double weight = 0.0;
@@ -144,7 +144,6 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
     }
     v[i] = v_old + dt * damped / m;
   }
-  boundaries_.apply_contact(grid_, dt, false);
   if (out_of_balance) *out_of_balance = weight > 0.0 ? unbalanced / weight : 0.0;
 }
 
@@ -218,19 +217,18 @@ double Simulation::step() {
   double grid_mass = 0.0;
   for (double m : grid_.mass) grid_mass += m;
   grid_mass_error_ = std::abs(grid_mass - total_mass_) / total_mass_;
-  boundaries_.fold_mirrors(grid_);
+  boundaries_.fold(grid_, dt);
   compute_grid_velocities(dt, false, nullptr);
 
   const TransferResult transfer = kernels_.grid_to_points(grid_, dt, apic_, usl_, points_, work_);
   if (!usl_) {
     // MUSL: the strain rate comes from the grid velocities of the updated point momenta.
     kernels_.momentum_to_grid(points_, apic_, grid_);
-    boundaries_.fold_mirror_momentum(grid_);
+    boundaries_.fold_momentum(grid_);
     const double mass_floor = 1e-12 * total_mass_ / std::max<std::size_t>(1, points_.size());
     for (std::size_t i = 0; i < grid_.mass.size(); ++i) {
       grid_.velocity[i] = grid_.mass[i] > mass_floor ? Vec2(grid_.momentum[i] / grid_.mass[i]) : Vec2::Zero();
     }
-    boundaries_.apply_contact(grid_, dt, false);
     kernels_.velocity_gradient(grid_, points_, work_);
   }
   update_stress(dt);
@@ -254,19 +252,27 @@ RelaxationReport Simulation::form_initial_state() {
   }
   work_.resize(points_.size(), grid_.geometry.n_cells());
   assign_initial_stress();
-  recording_ = false;
-  RelaxationReport report;
   const auto& initial = scene_.config.initial;
-  report.tolerance = initial.relaxation_tolerance;
-  const Vec2 full_gravity = gravity_;
   // With the gravity method, gravity is applied in increments over the first quarter of the
   // allowed steps (C2009 para. 24); K0 starts from (near) equilibrium at full gravity.
-  const int ramp_steps = initial.method == config::InitialStress::gravity ? std::max(1, initial.relaxation_max_steps / 4) : 0;
-  for (report.n_steps = 0; report.n_steps < initial.relaxation_max_steps; ++report.n_steps) {
+  const int ramp_steps =
+      initial.method == config::InitialStress::gravity ? std::max(1, initial.relaxation_max_steps / 4) : 0;
+  const RelaxationReport report = relax(initial.relaxation_max_steps, initial.relaxation_tolerance, ramp_steps);
+  mark_release();
+  return report;
+}
+
+RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_steps) {
+  RelaxationReport report;
+  report.tolerance = tolerance;
+  const bool was_recording = recording_;
+  recording_ = false;
+  const Vec2 full_gravity = gravity_;
+  for (report.n_steps = 0; report.n_steps < max_steps; ++report.n_steps) {
     if (ramp_steps > 0) gravity_ = full_gravity * std::min(1.0, (report.n_steps + 1.0) / ramp_steps);
     const double dt = time_step_estimate();
     kernels_.points_to_grid(points_, gravity_, apic_, grid_);
-    boundaries_.fold_mirrors(grid_);
+    boundaries_.fold(grid_, dt);
     compute_grid_velocities(dt, true, &report.out_of_balance);
     // Relaxation uses USL in either scheme: the state is quasi-static.
     kernels_.grid_to_points(grid_, dt, apic_, true, points_, work_);
@@ -274,14 +280,14 @@ RelaxationReport Simulation::form_initial_state() {
     check_points();
     std::swap(points_.x, work_.x_next);
     const bool loaded = report.n_steps + 1 >= ramp_steps;
-    if (loaded && report.out_of_balance < report.tolerance) {
+    if (loaded && report.out_of_balance < tolerance) {
       report.converged = true;
       ++report.n_steps;
       break;
     }
   }
   gravity_ = full_gravity;
-  mark_release();
+  recording_ = was_recording;
   return report;
 }
 
@@ -305,12 +311,9 @@ void Simulation::mark_release() {
   kinetic_at_release_ = 0.0;
 }
 
-void Simulation::set_wall_normal_velocity(const std::string& name, double velocity) {
+domain::Wall& Simulation::wall(const std::string& name) {
   for (auto& state : boundaries_.walls()) {
-    if (state.wall.name == name) {
-      state.wall.normal_velocity = velocity;
-      return;
-    }
+    if (state.wall.name == name) return state.wall;
   }
   throw std::invalid_argument("no wall named '" + name + "'");
 }

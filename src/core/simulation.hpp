@@ -46,6 +46,10 @@ class Simulation {
   explicit Simulation(const domain::Scene& scene);
 
   RelaxationReport form_initial_state();
+  // Damped quasi-static steps from the current state (simulated time does not advance) until the
+  // out-of-balance force falls below `tolerance` or `max_steps` are done; gravity grows linearly
+  // over the first `ramp_steps`. Used by form_initial_state() and for quasi-static loading.
+  RelaxationReport relax(int max_steps, double tolerance, int ramp_steps = 0);
   // One explicit step; returns the time step used.
   double step();
 
@@ -69,8 +73,9 @@ class Simulation {
   // For verification tests: points added by hand instead of seeded zones, then prepared.
   Points& mutable_points() { return points_; }
   void set_gravity(const Vec2& gravity) { gravity_ = gravity; }
-  // A wall moving along its inward normal (m/s; negative: away from the material).
-  void set_wall_normal_velocity(const std::string& name, double velocity);
+  // A wall's settings, to change them between steps (tests; later, triggers): its friction, its
+  // speed along the inward normal (negative: away from the material). Throws for an unknown name.
+  domain::Wall& wall(const std::string& name);
 
  private:
   void seed_zones();

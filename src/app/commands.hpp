@@ -1,0 +1,33 @@
+#pragma once
+// The subcommands of `runout`; each returns the process exit status (main.cpp lists them).
+#include <string>
+#include <vector>
+
+namespace runout::app {
+
+constexpr int exit_ok = 0;
+constexpr int exit_bad_input = 2;
+constexpr int exit_simulation_failed = 3;
+constexpr int exit_interrupted = 130;
+
+struct RunOptions {
+  std::string site;
+  std::string output;
+  std::vector<std::string> overrides;
+  bool overwrite = false;
+  bool quiet = false;
+  std::string command_line;
+};
+
+struct CheckOptions {
+  std::string site;
+  std::vector<std::string> overrides;
+};
+
+int run_site(const RunOptions& options);
+int check_site(const CheckOptions& options);
+
+std::string version_text();
+std::string join_arguments(int argc, char** argv);
+
+}  // namespace runout::app

@@ -1,0 +1,48 @@
+#include "app/errors.hpp"
+
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "config/site_config.hpp"
+#include "core/simulation.hpp"
+#include "geometry/polygon.hpp"
+#include "io/output_error.hpp"
+
+namespace runout::app {
+
+int guarded(const std::function<int()>& command) {
+  try {
+    return command();
+  } catch (const config::ConfigError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return exit_bad_input;
+  } catch (const geometry::GeometryError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return exit_bad_input;
+  } catch (const InputError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return exit_bad_input;
+  } catch (const core::SimulationError& error) {
+    std::cerr << "error: the simulation could not go on: " << error.what() << "\n";
+    return exit_simulation_failed;
+  } catch (const io::OutputError& error) {
+    std::cerr << "error: could not write an output: " << error.what() << "\n";
+    return 1;
+  } catch (const std::exception& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return 1;
+  }
+}
+
+std::string version_text() { return std::string(RUNOUT_VERSION) + " (" + RUNOUT_GIT_REVISION + ")"; }
+
+std::string join_arguments(int argc, char** argv) {
+  std::string line;
+  for (int k = 0; k < argc; ++k) {
+    if (k > 0) line += ' ';
+    line += argv[k];
+  }
+  return line;
+}
+
+}  // namespace runout::app

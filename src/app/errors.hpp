@@ -1,0 +1,18 @@
+#pragma once
+// How the command line turns exceptions into messages and exit statuses.
+#include <functional>
+#include <stdexcept>
+
+namespace runout::app {
+
+// Bad use of the command line itself (an output folder that is a file, ...): exit status 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Runs a command, printing "error: ..." for any exception, with exit status 2 for bad input
+// (config, geometry, command line), 3 for a failed simulation and 1 for anything else.
+int guarded(const std::function<int()>& command);
+
+}  // namespace runout::app

@@ -1,0 +1,263 @@
+#include "io/run_outputs.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
+#include "io/json_object.hpp"
+#include "io/pvd_series.hpp"
+#include "io/summary_figure.hpp"
+#include "io/vtk_grid.hpp"
+#include "io/vtk_lines.hpp"
+#include "io/vtk_points.hpp"
+
+namespace runout::io {
+
+struct RunOutputs::State {
+  explicit State(const std::filesystem::path& folder) : series(folder / "run.pvd") {}
+  PvdSeries series;
+  std::vector<std::vector<double>> profile_rows;  // time, x, thickness, surface
+  std::vector<std::string> log_lines;
+  int n_frames = 0;
+  double last_frame_time = -1.0;
+};
+
+namespace {
+
+Provenance as_vtk_provenance(const RunProvenance& p) {
+  return {{"runout_version", p.version}, {"git_revision", p.git_revision}, {"config_hash", p.config_hash},
+          {"date_utc", p.date_utc}, {"site_file", p.site_file}};
+}
+
+std::string frame_name(const char* stem, int index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_%04d", stem, index);
+  return name;
+}
+
+}  // namespace
+
+RunOutputs::RunOutputs(std::filesystem::path folder, RunProvenance provenance)
+    : folder_(std::move(folder)), provenance_(std::move(provenance)), state_(std::make_unique<State>(folder_)) {
+  std::filesystem::create_directories(folder_ / "frames");
+}
+
+RunOutputs::~RunOutputs() = default;
+
+int RunOutputs::n_frames() const { return state_->n_frames; }
+double RunOutputs::last_frame_time() const { return state_->last_frame_time; }
+
+void RunOutputs::log(const std::string& line) {
+  state_->log_lines.push_back(line);
+  write_log();
+}
+
+void RunOutputs::write_log() {
+  std::string text;
+  for (const auto& line : state_->log_lines) text += line + "\n";
+  write_text_atomically(folder_ / "run.log", text);
+}
+
+void RunOutputs::write_terrain(const core::Simulation& simulation) {
+  std::vector<double> xz;
+  for (const auto& point : simulation.scene().terrain.points) {
+    xz.push_back(point.x());
+    xz.push_back(point.y());
+  }
+  write_polyline_vtp(folder_ / "terrain.vtp", xz, as_vtk_provenance(provenance_));
+}
+
+void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder) {
+  const auto& points = simulation.points();
+  const std::size_t n = points.size();
+  std::vector<double> positions(2 * n), velocity(2 * n), displacement(2 * n), stress(4 * n), plastic_strain(n),
+      volume(n), pressure(n);
+  std::vector<std::int32_t> material(n), flowing(n);
+  const auto& scene = simulation.scene();
+  const double flowing_speed = scene.config.metrics.flowing_speed * std::sqrt(scene.gravity.norm() * scene.height_initial);
+  for (std::size_t p = 0; p < n; ++p) {
+    positions[2 * p] = points.x[p].x();
+    positions[2 * p + 1] = points.x[p].y();
+    velocity[2 * p] = points.v[p].x();
+    velocity[2 * p + 1] = points.v[p].y();
+    displacement[2 * p] = points.x[p].x() - points.x_start[p].x();
+    displacement[2 * p + 1] = points.x[p].y() - points.x_start[p].y();
+    const Sym3& s = points.sigma[p];
+    stress[4 * p] = s.xx;
+    stress[4 * p + 1] = s.zz;
+    stress[4 * p + 2] = s.xz;
+    stress[4 * p + 3] = s.yy;
+    plastic_strain[p] = points.eps_p[p];
+    volume[p] = points.volume(p);
+    pressure[p] = -s.trace() / 3.0;
+    material[p] = points.material[p];
+    flowing[p] = points.v[p].norm() > flowing_speed ? 1 : 0;
+  }
+  const auto provenance = as_vtk_provenance(provenance_);
+  const int index = state_->n_frames;
+  const std::string points_file = "frames/" + frame_name("points", index) + ".vtp";
+  write_points_vtp(folder_ / points_file, positions,
+                   {vector_xz_field("velocity", velocity), vector_xz_field("displacement", displacement),
+                    plane_strain_tensor_field("effective_stress", stress), scalar_field("plastic_strain", plastic_strain),
+                    scalar_field("volume", volume), scalar_field("mean_pressure", pressure)},
+                   {{"material", material}, {"flowing", flowing}}, provenance);
+
+  const auto& grid = simulation.grid();
+  const auto& geometry = grid.geometry;
+  const std::size_t n_nodes = grid.mass.size();
+  std::vector<double> node_velocity(2 * n_nodes);
+  for (std::size_t i = 0; i < n_nodes; ++i) {
+    node_velocity[2 * i] = grid.velocity[i].x();
+    node_velocity[2 * i + 1] = grid.velocity[i].y();
+  }
+  NodeGrid node_grid;
+  node_grid.origin_x = geometry.origin.x() - core::GridGeometry::ghost * geometry.cell_size;
+  node_grid.origin_z = geometry.origin.y() - core::GridGeometry::ghost * geometry.cell_size;
+  node_grid.spacing = geometry.cell_size;
+  node_grid.n_nodes_x = geometry.n_nodes_x();
+  node_grid.n_nodes_z = geometry.n_nodes_z();
+  const std::string grid_file = "frames/" + frame_name("grid", index) + ".vti";
+  write_grid_vti(folder_ / grid_file, node_grid, {scalar_field("mass", grid.mass), vector_xz_field("velocity", node_velocity)},
+                 {}, provenance);
+
+  const double time = simulation.time();
+  state_->series.add(time, points_file, 0);
+  state_->series.add(time, grid_file, 1);
+  ++state_->n_frames;
+  state_->last_frame_time = time;
+
+  const metrics::DepositProfile profile = recorder.profile(simulation);
+  for (std::size_t k = 0; k < profile.thickness.size(); ++k) {
+    state_->profile_rows.push_back({time, profile.bin_center(k), profile.thickness[k], profile.surface[k]});
+  }
+  write_csv_atomically(folder_ / "profiles.csv", {"time_s", "x_m", "thickness_m", "surface_m"}, state_->profile_rows);
+  write_timeseries(recorder);
+  write_log();
+}
+
+void RunOutputs::write_timeseries(const metrics::Recorder& recorder) {
+  const std::vector<std::string> columns = {
+      "time_s", "step", "time_step_s", "front_m", "front_mass99_m", "farthest_point_m", "max_speed_m_s",
+      "kinetic_J_m", "potential_J_m", "elastic_J_m", "plastic_dissipation_J_m", "contact_dissipation_J_m",
+      "gravity_work_J_m", "energy_residual_J_m", "static_area_m2", "flowing_area_m2", "total_volume_m2",
+      "grid_mass_error"};
+  std::vector<std::vector<double>> rows;
+  rows.reserve(recorder.samples().size());
+  for (const auto& s : recorder.samples()) {
+    const auto& e = s.energies;
+    rows.push_back({s.time, static_cast<double>(s.step), s.time_step, s.fronts.front, s.fronts.mass99,
+                    s.fronts.farthest, s.max_speed, e.kinetic, e.potential, e.elastic, e.plastic_dissipation,
+                    e.contact_dissipation, e.gravity_work, e.residual, s.static_area, s.flowing_area, s.total_volume,
+                    s.grid_mass_error});
+  }
+  write_csv_atomically(folder_ / "timeseries.csv", columns, rows);
+}
+
+void RunOutputs::write_metrics(const metrics::Summary& s, const core::RelaxationReport& relaxation, double wall_time_s,
+                               const core::Simulation& simulation) {
+  const auto& scene = simulation.scene();
+  const double g = scene.gravity.norm();
+  JsonObject normalised;
+  normalised.set("delta_L_over_L_ini", s.delta_L / s.L_ini)
+      .set("H_fin_over_L_ini", s.H_fin / s.L_ini)
+      .set("t_fin_over_sqrt_L_ini_over_g", s.t_fin / std::sqrt(s.L_ini / g))
+      .set("t_fin_over_t_c", s.t_fin / s.t_c);
+  JsonObject energy;
+  energy.set("gravity_work_J_m", s.gravity_work)
+      .set("max_abs_residual_J_m", s.max_energy_residual)
+      .set("max_abs_residual_over_gravity_work", s.gravity_work > 0.0 ? s.max_energy_residual / s.gravity_work : NAN);
+  JsonObject initial;
+  initial.set("relaxation_steps", relaxation.n_steps)
+      .set("out_of_balance", relaxation.out_of_balance)
+      .set("tolerance", relaxation.tolerance)
+      .set("converged", relaxation.converged);
+  JsonObject provenance;
+  provenance.set("runout_version", provenance_.version)
+      .set("git_revision", provenance_.git_revision)
+      .set("config_hash", provenance_.config_hash)
+      .set("date_utc", provenance_.date_utc)
+      .set("site_file", provenance_.site_file)
+      .set("command_line", provenance_.command_line);
+  JsonObject root;
+  root.set("site", scene.config.name)
+      .set("aspect_ratio", s.aspect_ratio)
+      .set("L_ini_m", s.L_ini)
+      .set("H_ini_m", s.H_ini)
+      .set("L_fin_m", s.L_fin)
+      .set("delta_L_m", s.delta_L)
+      .set("H_fin_m", s.H_fin)
+      .set("H_fin_back_wall_m", s.H_fin_back_wall)
+      .set("t_fin_s", s.t_fin)
+      .set("t_c_s", s.t_c)
+      .set("normalised", normalised)
+      .set("front_mass99_m", s.front_mass99)
+      .set("farthest_point_m", s.farthest_point)
+      .set("mass_relative_change", s.mass_relative_change)
+      .set("volume_relative_change", s.volume_relative_change)
+      .set("deposit_area_relative_change", s.deposit_area_relative_change)
+      .set("max_grid_mass_error", s.max_grid_mass_error)
+      .set("energy", energy)
+      .set("initial_state", initial)
+      .set("n_points", s.n_points)
+      .set("n_cells", s.n_cells)
+      .set("n_steps", s.n_steps)
+      .set("cell_size_m", scene.grid.cell_size)
+      .set("end_time_s", simulation.time())
+      .set("stop_reason", s.stop_reason)
+      .set("wall_time_s", wall_time_s)
+      .set("provenance", provenance);
+  write_json_atomically(folder_ / "metrics.json", root);
+}
+
+void RunOutputs::write_summary_figure(const core::Simulation& simulation, const metrics::Recorder& recorder,
+                                      const metrics::Summary& summary) {
+  const auto& scene = simulation.scene();
+  const auto& points = simulation.points();
+  SummaryFigure figure;
+  figure.title = "runout: " + scene.config.name;
+  for (const auto& point : scene.terrain.points) {
+    figure.terrain_xz.push_back(point.x());
+    figure.terrain_xz.push_back(point.y());
+  }
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    figure.initial_points.xz.push_back(points.x_start[p].x());
+    figure.initial_points.xz.push_back(points.x_start[p].y());
+    figure.initial_points.material.push_back(points.material[p]);
+    figure.final_points.xz.push_back(points.x[p].x());
+    figure.final_points.xz.push_back(points.x[p].y());
+    figure.final_points.material.push_back(points.material[p]);
+  }
+  for (const auto& material : scene.materials) figure.material_names.push_back(material.name);
+  for (const auto& sample : recorder.samples()) {
+    figure.front_time.push_back(sample.time);
+    figure.front_position.push_back(sample.fronts.front);
+  }
+  figure.point_spacing = scene.grid.cell_size / scene.grid.points_per_cell;
+  char line[160];
+  std::snprintf(line, sizeof line, "a = %.3g (H_ini %.3g m, L_ini %.3g m)", summary.aspect_ratio, summary.H_ini,
+                summary.L_ini);
+  figure.text_lines.emplace_back(line);
+  std::snprintf(line, sizeof line, "runout delta_L = %.3f m (delta_L/L_ini = %.3g)", summary.delta_L,
+                summary.delta_L / summary.L_ini);
+  figure.text_lines.emplace_back(line);
+  std::snprintf(line, sizeof line, "H_fin = %.3f m (H_fin/L_ini = %.3g)", summary.H_fin, summary.H_fin / summary.L_ini);
+  figure.text_lines.emplace_back(line);
+  if (std::isfinite(summary.t_fin)) {
+    std::snprintf(line, sizeof line, "t_fin = %.3f s = %.3g t_c", summary.t_fin, summary.t_fin / summary.t_c);
+  } else {
+    std::snprintf(line, sizeof line, "t_fin: the front had not stopped");
+  }
+  figure.text_lines.emplace_back(line);
+  std::snprintf(line, sizeof line, "volume change %.2f %%", 100.0 * summary.volume_relative_change);
+  figure.text_lines.emplace_back(line);
+  std::snprintf(line, sizeof line, "%ld points, h = %.4g m, %ld steps", summary.n_points, scene.grid.cell_size,
+                summary.n_steps);
+  figure.text_lines.emplace_back(line);
+  figure.text_lines.push_back("runout " + provenance_.version + " (" + provenance_.git_revision + "), config " +
+                              provenance_.config_hash);
+  write_summary_png(folder_ / "summary.png", figure);
+}
+
+}  // namespace runout::io

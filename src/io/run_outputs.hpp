@@ -1,0 +1,54 @@
+#pragma once
+// The files of `runout run SITE -o OUT` (ARCHITECTURE.md, "Outputs"): OUT/run.pvd with
+// frames/points_NNNN.vtp and frames/grid_NNNN.vti, terrain.vtp, metrics.json, timeseries.csv,
+// profiles.csv, summary.png and run.log. Every file is replaced atomically, so a run killed at any
+// moment leaves the previous, readable version of each.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/simulation.hpp"
+#include "metrics/recorder.hpp"
+
+namespace runout::io {
+
+// What made the outputs (STYLE.md habit 11).
+struct RunProvenance {
+  std::string version;
+  std::string git_revision;
+  std::string config_hash;
+  std::string date_utc;
+  std::string site_file;
+  std::string command_line;
+};
+
+class RunOutputs {
+ public:
+  // The folder must exist and be empty (the command line checks and creates it).
+  RunOutputs(std::filesystem::path folder, RunProvenance provenance);
+  ~RunOutputs();
+
+  void write_terrain(const core::Simulation& simulation);
+  // A frame of every point field and of the grid, appended to run.pvd; the deposit profile at this
+  // time joins profiles.csv; timeseries.csv and run.log are brought up to date.
+  void write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder);
+  void write_metrics(const metrics::Summary& summary, const core::RelaxationReport& relaxation,
+                     double wall_time_s, const core::Simulation& simulation);
+  void write_summary_figure(const core::Simulation& simulation, const metrics::Recorder& recorder,
+                            const metrics::Summary& summary);
+  void log(const std::string& line);
+  int n_frames() const;
+  double last_frame_time() const;
+  const std::filesystem::path& folder() const { return folder_; }
+
+ private:
+  void write_timeseries(const metrics::Recorder& recorder);
+  void write_log();
+  struct State;
+  std::filesystem::path folder_;
+  RunProvenance provenance_;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace runout::io

@@ -1,0 +1,62 @@
+#pragma once
+// Scenes for verification tests, built by hand (no site file): a rectangle of material on a base
+// z = 0, between walls on grid lines.
+#include <cmath>
+#include <limits>
+
+#include "domain/scene.hpp"
+
+namespace runout::testing {
+
+inline domain::Material elastic_material(double density, double youngs_modulus, double poisson_ratio) {
+  domain::Material material;
+  material.name = "elastic";
+  material.density = density;
+  material.model = LinearElastic{youngs_modulus, poisson_ratio};
+  material.k0 = poisson_ratio / (1.0 - poisson_ratio);
+  return material;
+}
+
+inline domain::Material mohr_coulomb_material(double density, double youngs_modulus, double poisson_ratio,
+                                              double cohesion, double friction_angle_deg) {
+  domain::Material material;
+  material.name = "mohr-coulomb";
+  material.density = density;
+  const double phi = friction_angle_deg * M_PI / 180.0;
+  material.model = make_mohr_coulomb(youngs_modulus, poisson_ratio, cohesion, phi, 0.0,
+                                     cohesion > 0.0 ? cohesion / std::tan(phi) : 0.0);
+  material.k0 = 1.0 - std::sin(phi);
+  return material;
+}
+
+// A block [x0, x0 + width] x [0, height] of one material in a domain of n_cells_x x n_cells_z cells.
+inline domain::Scene block_scene(const domain::Material& material, double cell_size, int n_cells_x, int n_cells_z,
+                                 double x0, double width, double height, int points_per_cell = 2) {
+  domain::Scene scene;
+  scene.materials = {material};
+  domain::Zone zone;
+  zone.name = "block";
+  zone.material = 0;
+  zone.polygon.vertices = {{x0, 0.0}, {x0 + width, 0.0}, {x0 + width, height}, {x0, height}};
+  scene.zones = {zone};
+  scene.grid.cell_size = cell_size;
+  scene.grid.n_cells_x = n_cells_x;
+  scene.grid.n_cells_z = n_cells_z;
+  scene.grid.points_per_cell = points_per_cell;
+  scene.grid.seeding = config::Seeding::lattice;
+  scene.height_initial = height;
+  scene.length_initial = width;
+  scene.config.initial.method = config::InitialStress::gravity;
+  return scene;
+}
+
+inline domain::Wall mirror_wall(const char* name, int axis, double position, int material_side) {
+  return {.name = name, .axis = axis, .position = position, .material_side = material_side};
+}
+
+inline domain::Wall contact_wall(const char* name, int axis, double position, int material_side, double mu) {
+  return {.name = name, .axis = axis, .position = position, .material_side = material_side,
+          .kind = domain::WallKind::contact, .friction_coefficient = mu};
+}
+
+}  // namespace runout::testing
