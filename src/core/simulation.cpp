@@ -108,32 +108,29 @@ double Simulation::time_step_estimate() const {
   return cfl_ * grid_.geometry.cell_size / (wave_speed_ + max_speed_);
 }
 
+double Simulation::mass_floor() const {
+  // A node with less mass than this carries no meaningful velocity (round-off of far stencil tails).
+  return 1e-12 * total_mass_ / std::max<std::size_t>(1, points_.size());
+}
+
 void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_of_balance) {
   const std::size_t n = grid_.mass.size();
-  // A node with less mass than this carries no meaningful velocity (round-off of far stencil tails).
-  const double mass_floor = 1e-12 * total_mass_ / std::max<std::size_t>(1, points_.size());
-  if (!relaxing) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double m = grid_.mass[i];
-      grid_.velocity[i] = m > mass_floor ? Vec2((grid_.momentum[i] + dt * grid_.force[i]) / m) : Vec2::Zero();
-    }
-    boundaries_.apply_wall_velocities(grid_, dt, recording_);
-    return;
-  }
-  // Relaxation: the unbalanced force is the undamped force projected through the walls; local
-  // (Cundall) damping then opposes the motion by a fraction of it, component by component.
+  const double floor = mass_floor();
   std::vector<Vec2>& v = grid_.velocity;
   for (std::size_t i = 0; i < n; ++i) {
     const double m = grid_.mass[i];
-    v[i] = m > mass_floor ? Vec2((grid_.momentum[i] + dt * grid_.force[i]) / m) : Vec2::Zero();
+    v[i] = m > floor ? Vec2((grid_.momentum[i] + dt * grid_.force[i]) / m) : Vec2::Zero();
   }
-  boundaries_.apply_wall_velocities(grid_, dt, false);
+  boundaries_.apply_wall_velocities(grid_, dt, recording_);
+  if (!relaxing) return;
+  // Relaxation: the unbalanced force is the undamped force as the walls leave it; local (Cundall)
+  // damping then opposes the motion by a fraction of it, component by component.
   const double alpha = scene_.config.initial.damping;
   double unbalanced = 0.0;
   double weight = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double m = grid_.mass[i];
-    if (m <= mass_floor) continue;
+    if (m <= floor) continue;
     const Vec2 v_old = grid_.momentum[i] / m;
     const Vec2 force = m * (v[i] - v_old) / dt;
     unbalanced += force.norm();
@@ -210,24 +207,33 @@ void Simulation::check_points() const {
 
 double Simulation::step() {
   if (!recording_) throw std::logic_error("Simulation::step() before form_initial_state()");
-  const double dt = time_step_estimate();
   boundaries_.update_active(time_);
+  const double dt = advance(false, nullptr);
+  time_ += dt;
+  ++n_steps_;
+  return dt;
+}
 
+// One explicit step (docs/theory.md, "One explicit step"); relaxation adds local damping and
+// always uses USL, its state being quasi-static.
+double Simulation::advance(bool relaxing, double* out_of_balance) {
+  const double dt = time_step_estimate();
   kernels_.points_to_grid(points_, gravity_, apic_, grid_);
   double grid_mass = 0.0;
   for (double m : grid_.mass) grid_mass += m;
   grid_mass_error_ = std::abs(grid_mass - total_mass_) / total_mass_;
   boundaries_.fold(grid_, dt);
-  compute_grid_velocities(dt, false, nullptr);
+  compute_grid_velocities(dt, relaxing, out_of_balance);
 
-  const TransferResult transfer = kernels_.grid_to_points(grid_, dt, apic_, usl_, points_, work_);
-  if (!usl_) {
+  const bool usl = usl_ || relaxing;
+  const TransferResult transfer = kernels_.grid_to_points(grid_, dt, apic_, usl, points_, work_);
+  if (!usl) {
     // MUSL: the strain rate comes from the grid velocities of the updated point momenta.
     kernels_.momentum_to_grid(points_, apic_, grid_);
     boundaries_.fold_momentum(grid_);
-    const double mass_floor = 1e-12 * total_mass_ / std::max<std::size_t>(1, points_.size());
+    const double floor = mass_floor();
     for (std::size_t i = 0; i < grid_.mass.size(); ++i) {
-      grid_.velocity[i] = grid_.mass[i] > mass_floor ? Vec2(grid_.momentum[i] / grid_.mass[i]) : Vec2::Zero();
+      grid_.velocity[i] = grid_.mass[i] > floor ? Vec2(grid_.momentum[i] / grid_.mass[i]) : Vec2::Zero();
     }
     kernels_.velocity_gradient(grid_, points_, work_);
   }
@@ -238,8 +244,6 @@ double Simulation::step() {
   if (!std::isfinite(max_speed_)) {
     throw SimulationError("non-finite velocity at t = " + std::to_string(time_) + " s");
   }
-  time_ += dt;
-  ++n_steps_;
   return dt;
 }
 
@@ -270,15 +274,7 @@ RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_ste
   const Vec2 full_gravity = gravity_;
   for (report.n_steps = 0; report.n_steps < max_steps; ++report.n_steps) {
     if (ramp_steps > 0) gravity_ = full_gravity * std::min(1.0, (report.n_steps + 1.0) / ramp_steps);
-    const double dt = time_step_estimate();
-    kernels_.points_to_grid(points_, gravity_, apic_, grid_);
-    boundaries_.fold(grid_, dt);
-    compute_grid_velocities(dt, true, &report.out_of_balance);
-    // Relaxation uses USL in either scheme: the state is quasi-static.
-    kernels_.grid_to_points(grid_, dt, apic_, true, points_, work_);
-    update_stress(dt);
-    check_points();
-    std::swap(points_.x, work_.x_next);
+    advance(true, &report.out_of_balance);
     const bool loaded = report.n_steps + 1 >= ramp_steps;
     if (loaded && report.out_of_balance < tolerance) {
       report.converged = true;

@@ -80,6 +80,8 @@ class Simulation {
  private:
   void seed_zones();
   void assign_initial_stress();
+  double advance(bool relaxing, double* out_of_balance);
+  double mass_floor() const;
   void compute_grid_velocities(double dt, bool relaxing, double* out_of_balance);
   void update_stress(double dt);
   void check_points() const;

@@ -27,6 +27,7 @@ Material weakened_copy(const Material& material, const config::BaseConfig& base)
     mc->dilatancy_angle = std::min(mc->dilatancy_angle, base.friction_angle);
     mc->residual_dilatancy_angle = std::min(mc->residual_dilatancy_angle, base.friction_angle);
     mc->tension_cutoff = std::min(mc->tension_cutoff, base.layer_cohesion / std::tan(std::max(base.friction_angle, 1e-6)));
+    validate(*mc);
   }
   return weak;
 }
@@ -127,28 +128,40 @@ Scene build_step_collapse(const config::SiteConfig& site) {
 
 }  // namespace
 
-Material make_material(const config::MaterialConfig& file) {
+namespace {
+
+Material make_validated_material(const config::MaterialConfig& file) {
   Material material;
   material.name = file.name;
   material.source = file.source;
   material.density = file.density;
   if (file.model == config::ConstitutiveKind::linear_elastic) {
     material.model = LinearElastic{file.youngs_modulus, file.poisson_ratio};
+    validate(material.model);
     material.k0 = file.k0 > 0.0 ? file.k0 : file.poisson_ratio / (1.0 - file.poisson_ratio);
     return material;
   }
   MohrCoulomb mc = make_mohr_coulomb(file.youngs_modulus, file.poisson_ratio, file.cohesion, file.friction_angle,
                                      file.dilatancy_angle, file.tension_cutoff);
   if (file.softening) {
-    mc.residual_cohesion = file.residual_cohesion;
-    mc.residual_friction_angle = file.residual_friction_angle;
-    mc.residual_dilatancy_angle = file.residual_dilatancy_angle;
-    mc.softening_plastic_strain = file.softening_plastic_strain;
+    mc = with_softening(mc, file.residual_cohesion, file.residual_friction_angle, file.residual_dilatancy_angle,
+                        file.softening_plastic_strain);
   }
   material.model = mc;
   // Jaky's at-rest coefficient unless the file gives one.
   material.k0 = file.k0 > 0.0 ? file.k0 : 1.0 - std::sin(file.friction_angle);
   return material;
+}
+
+}  // namespace
+
+Material make_material(const config::MaterialConfig& file) {
+  try {
+    return make_validated_material(file);
+  } catch (const std::invalid_argument& error) {
+    // A combination the constitutive model refuses (e.g. a dilatancy beyond its limit for this nu).
+    throw config::ConfigError(file.file, 0, "material", error.what());
+  }
 }
 
 Scene build_scene(const config::SiteConfig& site) {
