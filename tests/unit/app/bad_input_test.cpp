@@ -1,0 +1,201 @@
+// Bad input through the command line: every malformed site of tests/data/bad/ and a few bad
+// --set overrides must make `runout check` and `runout run` stop with exit status 2 (main.cpp),
+// one message on stderr naming the file, the line and the key, nothing on stdout, and - for
+// `run` - no trace in the output folder. The expected file, line, key and message fragment of each
+// bad site were read off the files by hand (each opens with a comment saying what is wrong; the
+// same table, checked against config::ConfigError directly, is in tests/unit/config/).
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <filesystem>
+#include <ostream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "unit/app/runout_process.hpp"
+
+namespace runout::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ProcessResult;
+using testing::run_runout;
+using testing::ScratchFolder;
+using testing::snapshot;
+using testing::test_data;
+
+constexpr int exit_bad_input = 2;  // main.cpp: "2 bad input"
+
+struct BadSite {
+  std::string site;      // folder or .toml under tests/data/bad
+  std::string file;      // the file the message must name, relative to tests/data/bad
+  int line;              // 0 = the file as a whole (no ":LINE" in the message)
+  std::string key;       // "" = no single key (syntax errors, SITE itself)
+  std::string fragment;  // part of the message
+};
+
+const std::vector<BadSite> bad_sites = {
+    {"unknown_key_typo", "unknown_key_typo/site.toml", 6, "grid.cel_size_m", "unknown key; did you mean 'grid.cell_size_m'?"},
+    {"key_in_wrong_table", "key_in_wrong_table/site.toml", 7, "step.cell_size_m", "did you mean 'grid.cell_size_m'?"},
+    {"negative_density", "negative_density/materials/loose_sand.toml", 4, "material.density_kg_m3", "must be > 0 (got -1600)"},
+    {"friction_95.toml", "friction_95.toml", 6, "base.friction_angle_deg", "must be <= 89 (got 95)"},
+    {"missing_material", "missing_material/site.toml", 7, "step.material", "material 'granular_phi3' not found"},
+    {"comma_decimal", "comma_decimal/site.toml", 6, "", "A comma decimal?"},
+    {"zero_cell_size.toml", "zero_cell_size.toml", 5, "grid.cell_size_m", "must be > 0 (got 0)"},
+    {"unit_in_string", "unit_in_string/site.toml", 6, "step.height_m", "got the string \"0.6 m\""},
+    {"width_and_aspect", "width_and_aspect/site.toml", 8, "step.width_m", "give aspect_ratio or width_m, not both"},
+    {"unknown_table", "unknown_table/site.toml", 5, "grd", "unknown table [grd]; did you mean [grid]?"},
+    {"unknown_base_model", "unknown_base_model/site.toml", 6, "base.model", "did you mean \"coulomb\"?"},
+    {"fractional_points", "fractional_points/site.toml", 6, "grid.points_per_cell", "must be an integer (got 2.5)"},
+    {"duplicated_key", "duplicated_key/site.toml", 8, "", "defined twice"},
+    {"empty", "empty/site.toml", 0, "site.kind", "missing (required)"},
+    {"cell_larger_than_column", "cell_larger_than_column/site.toml", 10, "grid.cell_size_m", "must be <= the column width"},
+    {"density_and_unit_weight", "density_and_unit_weight/materials/double_weight.toml", 8, "material.unit_weight_kN_m3", "not both"},
+    {"residual_friction_above_initial", "residual_friction_above_initial/materials/hardening.toml", 11, "material.softening.residual_friction_angle_deg", "(got 40)"},
+    {"dilatancy_above_friction", "dilatancy_above_friction/materials/over_dilatant.toml", 8, "material.dilatancy_angle_deg", "(got 35)"},
+    {"friction_missing", "friction_missing/materials/frictionless.toml", 2, "material.friction_angle_deg", "missing (required for model \"mohr_coulomb\")"},
+    {"material_without_source", "material_without_source/materials/anonymous.toml", 2, "material.source", "missing (required)"},
+    {"softening_without_strain", "softening_without_strain/materials/softening_incomplete.toml", 10, "material.softening.plastic_strain", "missing (required when [material.softening] is present)"},
+    {"zero_end_time.toml", "zero_end_time.toml", 6, "solver.end_time_s", "must be > 0 (got 0)"},
+    {"quoted_boolean", "quoted_boolean/site.toml", 6, "solver.fbar", "remove the quotes: fbar = true"},
+    {"sample_beyond_frame", "sample_beyond_frame/site.toml", 6, "output.sample_interval_s", "must be <= output.frame_interval_s"},
+    {"percent_string", "percent_string/site.toml", 6, "solver.cfl", "write a percent as a fraction"},
+    {"material_table_in_site", "material_table_in_site/site.toml", 5, "material", "unknown table [material]"},
+    {"unquoted_string", "unquoted_string/site.toml", 6, "", "Text values need double quotes"},
+    {"no_site_toml", "no_site_toml", 0, "", "this folder holds no site.toml"},
+};
+
+// Shown in test names and failure messages (instead of the struct's bytes).
+void PrintTo(const BadSite& bad, std::ostream* stream) { *stream << bad.site; }
+
+// The message of docs/sites.md, "Errors": "error: FILE:LINE: key 'KEY': PROBLEM ..." with ":LINE"
+// left out for the file as a whole and "key 'KEY': " left out when no key is at fault.
+void expect_names_file_line_key(const ProcessResult& result, const BadSite& bad) {
+  const std::string where = "bad/" + bad.file + (bad.line > 0 ? ":" + std::to_string(bad.line) : "") + ": ";
+  EXPECT_NE(result.err.find(where), std::string::npos) << "expected '" << where << "' in: " << result.err;
+  if (!bad.key.empty()) {
+    EXPECT_NE(result.err.find(where + "key '" + bad.key + "': "), std::string::npos) << result.err;
+  }
+  EXPECT_NE(result.err.find(bad.fragment), std::string::npos) << result.err;
+  EXPECT_EQ(result.err.rfind("error: ", 0), 0u) << result.err;
+  // One message, one line: the error and nothing else (no progress, no partial summary).
+  EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
+  EXPECT_EQ(result.out, "") << "nothing may be printed on stdout when the input is bad";
+}
+
+class BadSiteThroughCommandLine : public ::testing::TestWithParam<BadSite> {
+ protected:
+  ScratchFolder scratch{"bad_site"};
+  std::string site() const { return test_data("bad/" + GetParam().site).string(); }
+};
+
+TEST_P(BadSiteThroughCommandLine, CheckExitsWithStatus2AndNamesFileAndKey) {
+  const ProcessResult result = run_runout({"check", site()}, scratch.path());
+  EXPECT_EQ(result.exit_status, exit_bad_input);
+  expect_names_file_line_key(result, GetParam());
+}
+
+TEST_P(BadSiteThroughCommandLine, RunCreatesNoOutputFolder) {
+  const fs::path output = scratch / "out";
+  const auto before = snapshot(scratch.path());  // the whole working folder: no default out/ either
+  const ProcessResult result = run_runout({"run", site(), "-o", output.string()}, scratch.path());
+  EXPECT_EQ(result.exit_status, exit_bad_input);
+  expect_names_file_line_key(result, GetParam());
+  EXPECT_FALSE(fs::exists(output));
+  EXPECT_EQ(snapshot(scratch.path()), before);
+}
+
+TEST_P(BadSiteThroughCommandLine, RunLeavesAnExistingOutputFolderUntouched) {
+  const fs::path output = scratch / "out";
+  fs::create_directories(output / "frames");
+  testing::write_whole_file(output / "marker.txt", "a user's file\n");
+  testing::write_whole_file(output / "metrics.json", "{\"from\": \"an earlier run\"}\n");
+  const auto before = snapshot(scratch.path());
+  ASSERT_EQ(before.size(), 4u);  // out, out/frames, out/marker.txt, out/metrics.json
+  const ProcessResult result = run_runout({"run", site(), "-o", output.string(), "--overwrite"}, scratch.path());
+  EXPECT_EQ(result.exit_status, exit_bad_input);
+  expect_names_file_line_key(result, GetParam());
+  // Even with --overwrite, bad input must not cost the user the earlier outputs.
+  EXPECT_EQ(snapshot(scratch.path()), before);
+}
+
+std::string test_name(const ::testing::TestParamInfo<BadSite>& info) {
+  std::string name = info.param.site;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryBadSite, BadSiteThroughCommandLine, ::testing::ValuesIn(bad_sites), test_name);
+
+TEST(BadSitesTable, CoversEveryBadSite) {
+  // A bad site added to tests/data/bad without an expectation here would go untested.
+  std::set<std::string> listed;
+  for (const BadSite& bad : bad_sites) listed.insert(bad.site);
+  std::set<std::string> on_disk;
+  for (const auto& item : fs::directory_iterator(test_data("bad"))) on_disk.insert(item.path().filename().string());
+  EXPECT_EQ(listed, on_disk);
+}
+
+// Overrides that the tiny good site would otherwise accept; each must be refused by name.
+struct BadOverride {
+  std::string setting;   // as given to --set
+  std::string fragment;  // in the message, after "<--set>: "
+};
+
+const std::vector<BadOverride> bad_overrides = {
+    {"grid.cel_size_m=0.05", "key 'grid.cel_size_m': unknown key; did you mean 'grid.cell_size_m'?"},
+    {"grid.cell_size_m=-0.01", "key 'grid.cell_size_m': must be > 0 (got -0.01)"},
+    {"material.friction_angle_deg=95", "key 'material.friction_angle_deg': must be <= 89 (got 95)"},
+    {"grid.cell_size_m=abc", "key 'grid.cell_size_m': expected a number"},
+    {"grid.points_per_cell=2.5", "key 'grid.points_per_cell': must be an integer (got 2.5)"},
+    {"solver.fbar=1", "key 'solver.fbar': expected true or false"},
+    {"grid.shape_function=cubic", "key 'grid.shape_function': must be one of \"bspline2\", \"linear\""},
+    // 0.5 s between samples is more than the site file's frame interval of 0.02 s.
+    {"output.sample_interval_s=0.5", "key 'output.sample_interval_s': must be <= output.frame_interval_s"},
+    {"no_equals_sign", "expected key=value"},
+};
+
+void PrintTo(const BadOverride& bad, std::ostream* stream) { *stream << "--set " << bad.setting; }
+
+class BadOverrideThroughCommandLine : public ::testing::TestWithParam<BadOverride> {
+ protected:
+  ScratchFolder scratch{"bad_set"};
+  const std::string site = test_data("sites/tiny_step").string();
+};
+
+void expect_names_override(const ProcessResult& result, const BadOverride& bad) {
+  EXPECT_EQ(result.exit_status, exit_bad_input);
+  EXPECT_NE(result.err.find("error: <--set>: " + bad.fragment), std::string::npos) << result.err;
+  EXPECT_EQ(result.out, "");
+}
+
+TEST_P(BadOverrideThroughCommandLine, CheckRefusesItByName) {
+  expect_names_override(run_runout({"check", site, "--set", GetParam().setting}, scratch.path()), GetParam());
+}
+
+TEST_P(BadOverrideThroughCommandLine, RunRefusesItAndWritesNothing) {
+  const fs::path output = scratch / "out";
+  // A good override before the bad one: every --set is checked, not only the first.
+  const ProcessResult result =
+      run_runout({"run", site, "-o", output.string(), "-q", "--set", "solver.end_time_s=0.01", "--set",
+                  GetParam().setting},
+                 scratch.path());
+  expect_names_override(result, GetParam());
+  EXPECT_FALSE(fs::exists(output));
+}
+
+std::string override_name(const ::testing::TestParamInfo<BadOverride>& info) {
+  std::string name = info.param.setting;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Overrides, BadOverrideThroughCommandLine, ::testing::ValuesIn(bad_overrides), override_name);
+
+}  // namespace
+}  // namespace runout::app

@@ -1,0 +1,108 @@
+// The command line itself (main.cpp): --version, --help, a missing or unknown subcommand, and
+// `runout check` on a good site, which must say what will run and what is left out and why.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "unit/app/runout_process.hpp"
+
+namespace runout::app {
+namespace {
+
+using testing::ProcessResult;
+using testing::run_runout;
+using testing::ScratchFolder;
+using testing::snapshot;
+using testing::test_data;
+
+TEST(CommandLine, VersionPrintsTheProjectVersion) {
+  ScratchFolder scratch("version");
+  const ProcessResult result = run_runout({"--version"}, scratch.path());
+  EXPECT_EQ(result.exit_status, 0);
+  // project(runout VERSION 0.1.0) in CMakeLists.txt; the revision follows in parentheses.
+  EXPECT_EQ(result.out.rfind("0.", 0), 0u) << result.out;
+  EXPECT_NE(result.out.find(" ("), std::string::npos) << result.out;
+}
+
+TEST(CommandLine, HelpListsTheSubcommands) {
+  ScratchFolder scratch("help");
+  const ProcessResult result = run_runout({"--help"}, scratch.path());
+  EXPECT_EQ(result.exit_status, 0);
+  EXPECT_NE(result.out.find("run"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("Simulate a site"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("check"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("Validate a site"), std::string::npos) << result.out;
+}
+
+TEST(CommandLine, RunHelpListsItsOptions) {
+  ScratchFolder scratch("run_help");
+  const ProcessResult result = run_runout({"run", "--help"}, scratch.path());
+  EXPECT_EQ(result.exit_status, 0);
+  for (const char* option : {"SITE", "--output", "--set", "--overwrite", "--quiet"}) {
+    EXPECT_NE(result.out.find(option), std::string::npos) << option << " in " << result.out;
+  }
+}
+
+TEST(CommandLine, NoSubcommandIsBadUse) {
+  ScratchFolder scratch("no_subcommand");
+  const ProcessResult result = run_runout({}, scratch.path());
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_NE(result.err.find("subcommand"), std::string::npos) << result.err;
+  EXPECT_EQ(result.out, "");
+}
+
+TEST(CommandLine, UnknownSubcommandIsBadUse) {
+  ScratchFolder scratch("unknown_subcommand");
+  const ProcessResult result = run_runout({"frobnicate"}, scratch.path());
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_FALSE(result.err.empty());
+  EXPECT_EQ(result.out, "");
+}
+
+TEST(CommandLine, RunWithoutSiteIsBadUse) {
+  ScratchFolder scratch("run_without_site");
+  const auto before = snapshot(scratch.path());
+  const ProcessResult result = run_runout({"run"}, scratch.path());
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_NE(result.err.find("SITE"), std::string::npos) << result.err;
+  EXPECT_EQ(snapshot(scratch.path()), before);
+}
+
+TEST(CommandLine, CheckSaysWhatWillRunWithoutWritingAnything) {
+  ScratchFolder scratch("check");
+  const ProcessResult result = run_runout({"check", test_data("sites/tiny_step").string()}, scratch.path());
+  EXPECT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_EQ(result.err, "");
+  const std::string& out = result.out;
+  EXPECT_NE(out.find("site tiny_step (step_collapse)"), std::string::npos) << out;
+  EXPECT_NE(out.find("physics that will run"), std::string::npos) << out;
+  EXPECT_NE(out.find("left out"), std::string::npos) << out;
+  // A dry scene: pore pressure is left out, with its reason.
+  EXPECT_NE(out.find("- pore pressure: no water table"), std::string::npos) << out;
+  // (0.2 / 0.05) (0.4 / 0.05) 2^2 = 128 points.
+  EXPECT_NE(out.find("points: 128 (2 x 2 a cell)"), std::string::npos) << out;
+  EXPECT_NE(out.find("granular_phi30"), std::string::npos) << out;
+  EXPECT_TRUE(snapshot(scratch.path()).empty()) << "check writes nothing";
+}
+
+TEST(CommandLine, CheckAppliesOverrides) {
+  ScratchFolder scratch("check_set");
+  // 3 x 3 points a cell: 4 * 8 * 9 = 288 points.
+  const ProcessResult result = run_runout(
+      {"check", test_data("sites/tiny_step").string(), "--set", "grid.points_per_cell=3"}, scratch.path());
+  EXPECT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.out.find("points: 288 (3 x 3 a cell)"), std::string::npos) << result.out;
+}
+
+TEST(CommandLine, CheckOfTheSmallestSiteUsesTheDefaults) {
+  ScratchFolder scratch("check_minimal");
+  const ProcessResult result = run_runout({"check", test_data("good/step_minimal").string()}, scratch.path());
+  EXPECT_EQ(result.exit_status, 0) << result.err;
+  // Defaults (docs/sites.md): H_ini = 0.6 m, a = 3.2, so L_ini = 0.1875 m = 15 cells of 0.0125 m,
+  // and H_ini / h = 48 cells: 15 * 48 * 2^2 = 2880 points.
+  EXPECT_NE(result.out.find("points: 2880 (2 x 2 a cell)"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("column is 15 cells wide"), std::string::npos) << result.out;
+}
+
+}  // namespace
+}  // namespace runout::app
