@@ -49,7 +49,14 @@ void prepare_output_folder(const std::filesystem::path& folder, bool overwrite) 
                        "the outputs of a run there");
     }
     for (const char* name : run_files) fs::remove(folder / name);
-    fs::remove_all(folder / "frames");
+    if (fs::is_directory(folder / "frames")) {
+      for (const auto& entry : fs::directory_iterator(folder / "frames")) {
+        const std::string name = entry.path().filename().string();
+        const bool frame = (name.starts_with("points_") && name.ends_with(".vtp")) ||
+                           (name.starts_with("grid_") && name.ends_with(".vti"));
+        if (frame) fs::remove(entry.path());
+      }
+    }
   }
   fs::create_directories(folder);
 }

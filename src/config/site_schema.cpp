@@ -234,7 +234,7 @@ std::vector<SiteKey> make_site_keys() {
                          "Relaxation ends when the out-of-balance force falls below this fraction of the weight."));
   keys.push_back(integer<S>("initial.relaxation_max_steps", closed(0, 1e8),
                             [](auto& s) -> auto& { return s.initial.relaxation_max_steps; },
-                            "Most relaxation steps before giving up (an error)."));
+                            "Most relaxation steps; if the tolerance is not reached by then, the run goes on from that state and says so (stderr, run.log, metrics.json)."));
   keys.push_back(real<S>("initial.damping", dimensionless, closed_open(0, 1),
                          [](auto& s) -> auto& { return s.initial.damping; },
                          "Local (Cundall) damping coefficient, used during relaxation only."));

@@ -119,7 +119,10 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
   node_grid.n_nodes_x = geometry.n_nodes_x();
   node_grid.n_nodes_z = geometry.n_nodes_z();
   const std::string grid_file = "frames/" + frame_name("grid", index) + ".vti";
-  write_grid_vti(folder_ / grid_file, node_grid, {scalar_field("mass", grid.mass), vector_xz_field("velocity", node_velocity)},
+  // The nodal mass as the walls leave it: near a wall it includes the mirror image of the material
+  // (docs/theory.md, "Walls and base"), hence the name.
+  write_grid_vti(folder_ / grid_file, node_grid,
+                 {scalar_field("mass_with_wall_images", grid.mass), vector_xz_field("velocity", node_velocity)},
                  {}, provenance);
 
   const double time = simulation.time();

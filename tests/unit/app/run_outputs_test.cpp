@@ -384,7 +384,7 @@ TEST_F(TinyRun, GridFramesHoldMassAndVelocityOnTheNodes) {
     EXPECT_DOUBLE_EQ(image->GetSpacing()[2], cell_size);
     EXPECT_DOUBLE_EQ(image->GetOrigin()[0], -cell_size);
     EXPECT_DOUBLE_EQ(image->GetOrigin()[2], -cell_size);
-    vtkDataArray* mass = image->GetPointData()->GetArray("mass");
+    vtkDataArray* mass = image->GetPointData()->GetArray("mass_with_wall_images");
     vtkDataArray* velocity = image->GetPointData()->GetArray("velocity");
     ASSERT_NE(mass, nullptr);
     ASSERT_NE(velocity, nullptr);
