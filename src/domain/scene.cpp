@@ -94,9 +94,16 @@ Scene build_step_collapse(const config::SiteConfig& site) {
 
   const auto& grid_name = site.grid.shape == config::ShapeFunction::bspline2 ? "quadratic B-spline" : "linear";
   auto& physics = scene.physics;
+  if (site.grid.shape == config::ShapeFunction::linear && site.solver.transfer == config::VelocityTransfer::apic) {
+    // With linear shape functions the APIC matrix is the velocity gradient, which carries the
+    // cell-crossing noise of near-empty nodes back into the momentum: the a = 3.2 step collapse
+    // blows up at t ~ 0.2 s (docs/validation.md). PIC with linear functions runs.
+    scene.config.solver.transfer = config::VelocityTransfer::pic;
+    physics.left_out.emplace_back("APIC transfer", "unstable with linear shape functions; PIC used instead");
+  }
   physics.active.push_back(std::string("momentum balance: explicit material point method, ") + grid_name +
                            " shape functions, " + (site.solver.scheme == config::TransferScheme::usl ? "USL" : "MUSL") +
-                           ", " + (site.solver.transfer == config::VelocityTransfer::apic ? "APIC" : "PIC") + " transfer");
+                           ", " + (scene.config.solver.transfer == config::VelocityTransfer::apic ? "APIC" : "PIC") + " transfer");
   const auto& material = scene.materials.front();
   if (const auto* mc = std::get_if<MohrCoulomb>(&material.model)) {
     physics.active.push_back("Mohr-Coulomb elastoplasticity of '" + material.name + "' (phi = " +
