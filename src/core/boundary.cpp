@@ -163,7 +163,27 @@ void Boundaries::fold_momentum(Grid& grid) const {
   });
 }
 
+void Boundaries::impose_wall_motion(Grid& grid) const {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& state = walls_[w];
+    const double wall_speed = state.wall.normal_velocity;
+    if (!state.active || wall_speed == 0.0) continue;
+    // The wall node moves with the wall and the image is taken in its frame (exact for the wall
+    // node; O(speed dt) for the nodes inside, so for slow walls).
+    const int axis = state.wall.axis;
+    const int side = state.wall.material_side;
+    for (const auto& contact : steps_[w].contacts) {
+      grid.velocity[node_at(grid_, state, 0, contact.along)][axis] = side * wall_speed;
+      for (int k = 1; k <= GridGeometry::ghost; ++k) {
+        const Vec2& inside = grid.velocity[node_at(grid_, state, k, contact.along)];
+        grid.velocity[node_at(grid_, state, -k, contact.along)][axis] = 2.0 * side * wall_speed - inside[axis];
+      }
+    }
+  }
+}
+
 void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
+  impose_wall_motion(grid);
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     auto& state = walls_[w];
     const auto& step = steps_[w];
@@ -172,19 +192,10 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
     const int side = state.wall.material_side;
     const int tangent = 1 - axis;
     const double mu = state.wall.friction_coefficient;
-    const double wall_speed = state.wall.normal_velocity;
     const bool frictional = state.wall.kind == domain::WallKind::contact && std::isfinite(mu) && mu > 0.0;
     double total_push = 0.0;
     for (const auto& contact : step.contacts) {
       const int wall_node = node_at(grid_, state, 0, contact.along);
-      if (wall_speed != 0.0) {
-        // A moving wall: the wall node moves with it and the image is taken in its frame
-        // (exact for the wall node; O(speed dt) for the nodes inside, so for slow walls).
-        grid.velocity[wall_node][axis] = side * wall_speed;
-        for (int k = 1; k <= GridGeometry::ghost; ++k) {
-          grid.velocity[node_at(grid_, state, -k, contact.along)][axis] += 2.0 * side * wall_speed;
-        }
-      }
       // The wall's normal impulse on the real material: the change of its normal momentum on the
       // nodes across the wall (the image conserves the tangential momentum).
       double push = 0.0;

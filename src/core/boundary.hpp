@@ -42,6 +42,9 @@ class Boundaries {
   // After the velocities v = (p + dt f) / m: moving walls, friction on the contact walls, the wall
   // forces, and (when `record`) the kinetic energy each wall removed.
   void apply_wall_velocities(Grid& grid, double dt, bool record);
+  // Moving walls only: the wall node moves with the wall and the ghosts hold the image in its frame
+  // (again, after damping has changed the velocities during relaxation).
+  void impose_wall_motion(Grid& grid) const;
 
   const std::vector<WallState>& walls() const { return walls_; }
   std::vector<WallState>& walls() { return walls_; }

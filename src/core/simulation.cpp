@@ -141,6 +141,7 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
     }
     v[i] = v_old + dt * damped / m;
   }
+  boundaries_.impose_wall_motion(grid_);
   if (out_of_balance) *out_of_balance = weight > 0.0 ? unbalanced / weight : 0.0;
 }
 
