@@ -224,7 +224,7 @@ std::vector<SiteKey> make_site_keys() {
                          "Acceleration of gravity g."));
   keys.push_back(integer<S>("solver.threads", closed(0, 256),
                             [](auto& s) -> auto& { return s.solver.threads; },
-                            "OpenMP threads; 0 = all cores."));
+                            "OpenMP threads for the explicit step; 0 = all cores. The step is still serial: the key is read and checked, so that site files need not change when it runs in parallel."));
   // [initial]
   keys.push_back(choice<S, InitialStress>("initial.method", {"k0", "gravity"},
                                           [](auto& s) -> auto& { return s.initial.method; },
