@@ -133,10 +133,6 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   return scene;
 }
 
-}  // namespace
-
-namespace {
-
 Material make_validated_material(const config::MaterialConfig& file) {
   Material material;
   material.name = file.name;

@@ -75,8 +75,7 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
   std::vector<double> positions(2 * n), velocity(2 * n), displacement(2 * n), stress(4 * n), plastic_strain(n),
       volume(n), pressure(n);
   std::vector<std::int32_t> material(n), flowing(n);
-  const auto& scene = simulation.scene();
-  const double flowing_speed = scene.config.metrics.flowing_speed * std::sqrt(scene.gravity.norm() * scene.height_initial);
+  const double flowing_speed = recorder.flowing_speed();
   for (std::size_t p = 0; p < n; ++p) {
     positions[2 * p] = points.x[p].x();
     positions[2 * p + 1] = points.x[p].y();

@@ -38,11 +38,11 @@ void Recorder::sample(const core::Simulation& simulation, double time_step) {
   s.fronts = fronts(points, profile(simulation), settings_.front_threshold * H_ini_);
   s.max_speed = simulation.max_speed();
   s.energies = simulation.energies();
-  const double flowing_speed = settings_.flowing_speed * std::sqrt(gravity_ * H_ini_);
+  const double flowing = flowing_speed();
   for (std::size_t p = 0; p < points.size(); ++p) {
     const double volume = points.volume(p);
     s.total_volume += volume;
-    (points.v[p].norm() > flowing_speed ? s.flowing_area : s.static_area) += volume;
+    (points.v[p].norm() > flowing ? s.flowing_area : s.static_area) += volume;
   }
   s.grid_mass_error = simulation.grid_mass_error();
   samples_.push_back(s);

@@ -1,5 +1,6 @@
 #pragma once
 // What a run reports over time and at its end (ARCHITECTURE.md, "What a run reports").
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,8 @@ class Recorder {
   Summary summary(const core::Simulation& simulation, const std::string& stop_reason) const;
   DepositProfile profile(const core::Simulation& simulation) const;
 
+  // Points faster than this count as flowing (metrics.flowing_speed sqrt(g H_ini)), m/s.
+  double flowing_speed() const { return settings_.flowing_speed * std::sqrt(gravity_ * H_ini_); }
   const std::vector<Sample>& samples() const { return samples_; }
   double t_c() const { return t_c_; }
 
