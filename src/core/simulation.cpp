@@ -308,6 +308,48 @@ void Simulation::mark_release() {
   kinetic_at_release_ = 0.0;
 }
 
+SimulationState Simulation::state() const {
+  if (!recording_) throw std::logic_error("Simulation::state() before form_initial_state()");
+  return {time_,          n_steps_,           max_speed_,           grid_mass_error_, internal_work_,
+          potential_at_release_, elastic_at_release_, kinetic_at_release_, points_, boundaries_.walls()};
+}
+
+void Simulation::restore(const SimulationState& state) {
+  if (state.points.size() != points_.size()) {
+    throw std::invalid_argument("the saved state holds " + std::to_string(state.points.size()) +
+                                " points, the scene seeds " + std::to_string(points_.size()) +
+                                ": it comes from another site or other settings");
+  }
+  if (state.walls.size() != boundaries_.walls().size()) {
+    throw std::invalid_argument("the saved state holds " + std::to_string(state.walls.size()) +
+                                " walls, the scene has " + std::to_string(boundaries_.walls().size()));
+  }
+  for (std::size_t w = 0; w < state.walls.size(); ++w) {
+    if (state.walls[w].wall.name != boundaries_.walls()[w].wall.name) {
+      throw std::invalid_argument("the saved state's wall '" + state.walls[w].wall.name +
+                                  "' is not the scene's wall '" + boundaries_.walls()[w].wall.name + "'");
+    }
+  }
+  points_ = state.points;
+  boundaries_.walls() = state.walls;
+  total_mass_ = 0.0;
+  initial_volume_ = 0.0;
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    total_mass_ += points_.mass[p];
+    initial_volume_ += points_.volume0[p];
+  }
+  work_.resize(points_.size(), grid_.geometry.n_cells());
+  time_ = state.time;
+  n_steps_ = state.n_steps;
+  max_speed_ = state.max_speed;
+  grid_mass_error_ = state.grid_mass_error;
+  internal_work_ = state.internal_work;
+  potential_at_release_ = state.potential_at_release;
+  elastic_at_release_ = state.elastic_at_release;
+  kinetic_at_release_ = state.kinetic_at_release;
+  recording_ = true;
+}
+
 domain::Wall& Simulation::wall(const std::string& name) {
   for (auto& state : boundaries_.walls()) {
     if (state.wall.name == name) return state.wall;

@@ -34,6 +34,21 @@ struct Energies {           // J per metre of width
   double residual = 0.0;             // energy lost by the discretisation (transfers, damping)
 };
 
+// Everything a run needs to continue exactly where it was (a checkpoint's content): the points,
+// the clock, the energy accounts and the walls. The grid is rebuilt every step and not part of it.
+struct SimulationState {
+  double time = 0.0;
+  long n_steps = 0;
+  double max_speed = 0.0;
+  double grid_mass_error = 0.0;
+  double internal_work = 0.0;
+  double potential_at_release = 0.0;
+  double elastic_at_release = 0.0;
+  double kinetic_at_release = 0.0;
+  Points points;
+  std::vector<WallState> walls;
+};
+
 struct RelaxationReport {
   int n_steps = 0;
   double out_of_balance = 0.0;    // sum |unbalanced nodal force| / sum |nodal weight|
@@ -66,6 +81,10 @@ class Simulation {
   const domain::Scene& scene() const { return scene_; }
   const std::vector<WallState>& walls() const { return boundaries_.walls(); }
   double initial_volume() const { return initial_volume_; }
+  // The state after release, to checkpoint; restore() continues from it instead of
+  // form_initial_state() (the scene must be the one the state came from: same points and walls).
+  SimulationState state() const;
+  void restore(const SimulationState& state);
   double total_mass() const { return total_mass_; }
   // The material whose law a point follows now (its own, or the weak base layer's).
   int active_material(std::size_t p) const;

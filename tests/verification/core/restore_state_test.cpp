@@ -1,0 +1,66 @@
+// Restoring a saved state continues the run exactly: an explicit step is a function of the state
+// alone (points, clock, walls), so a run that saves at step 40 and resumes in a fresh Simulation
+// must reproduce the uninterrupted run bit for bit (same build, same thread count). The reference
+// is the uninterrupted run itself, an independent execution path (no restore).
+#include <gtest/gtest.h>
+
+#include "core/simulation.hpp"
+#include "verification/core/lab_scene.hpp"
+
+namespace runout {
+namespace {
+
+domain::Scene collapsing_block() {
+  // A 0.2 m x 0.4 m Mohr-Coulomb block on a frictional base, free to collapse on its right side.
+  auto scene = testing::block_scene(testing::mohr_coulomb_material(1600.0, 1.0e6, 0.3, 0.0, 30.0), 0.05, 16, 10,
+                                    0.0, 0.2, 0.4);
+  scene.walls = {testing::mirror_wall("back", 0, 0.0, +1), testing::contact_wall("base", 1, 0.0, +1, 0.4)};
+  return scene;
+}
+
+TEST(RestoreState, ResumedRunEqualsUninterruptedRunBitwise) {
+  const domain::Scene scene = collapsing_block();
+  core::Simulation uninterrupted(scene);
+  uninterrupted.form_initial_state();
+  core::Simulation first_half(scene);
+  first_half.form_initial_state();
+  for (int k = 0; k < 40; ++k) {
+    uninterrupted.step();
+    first_half.step();
+  }
+  const core::SimulationState saved = first_half.state();
+  core::Simulation resumed(scene);  // seeded afresh, never relaxed
+  resumed.restore(saved);
+  for (int k = 0; k < 60; ++k) {
+    uninterrupted.step();
+    resumed.step();
+  }
+  ASSERT_EQ(resumed.n_steps(), uninterrupted.n_steps());
+  EXPECT_EQ(resumed.time(), uninterrupted.time());
+  const auto& a = uninterrupted.points();
+  const auto& b = resumed.points();
+  ASSERT_EQ(a.size(), b.size());
+  double largest_speed = 0.0;
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a.x[p], b.x[p]) << "point " << p;
+    EXPECT_EQ(a.v[p], b.v[p]) << "point " << p;
+    EXPECT_EQ(a.sigma[p].xx, b.sigma[p].xx) << "point " << p;
+    EXPECT_EQ(a.eps_p[p], b.eps_p[p]) << "point " << p;
+    largest_speed = std::max(largest_speed, a.v[p].norm());
+  }
+  EXPECT_GT(largest_speed, 0.01) << "the block should be collapsing, or the test checks nothing";
+  EXPECT_EQ(resumed.energies().residual, uninterrupted.energies().residual);
+}
+
+TEST(RestoreState, StateOfAnotherSceneIsRefused) {
+  const domain::Scene scene = collapsing_block();
+  core::Simulation simulation(scene);
+  simulation.form_initial_state();
+  core::SimulationState state = simulation.state();
+  state.points = core::Points{};  // a state with no points cannot belong to this scene
+  core::Simulation other(scene);
+  EXPECT_THROW(other.restore(state), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace runout
