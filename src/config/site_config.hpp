@@ -95,6 +95,10 @@ struct SolverConfig {
   bool fbar = true;
   double gravity = 9.81;            // m/s2
   int threads = 0;                  // 0 = OpenMP default
+  double stiffness_scale = 1.0;     // elastic moduli of every material multiplied by this
+  double debug_time_step = 0.0;     // s; 0 = automatic (CFL). A forced step, for debugging only
+  double time_step_floor = 1e-3;    // the run stops when the step falls below this times its first value
+  double energy_rise_limit = 0.01;  // the run stops when energy is created beyond this share of the work done
 };
 
 struct InitialConfig {
@@ -109,6 +113,7 @@ struct OutputConfig {
   double sample_interval = 0.0025;  // s
   bool vtk = true;
   bool summary_png = true;
+  double checkpoint_interval = 0.25;  // s of simulated time between checkpoints; 0 = only at the end
 };
 
 struct MetricsConfig {

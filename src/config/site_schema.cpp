@@ -224,7 +224,19 @@ std::vector<SiteKey> make_site_keys() {
                          "Acceleration of gravity g."));
   keys.push_back(integer<S>("solver.threads", closed(0, 256),
                             [](auto& s) -> auto& { return s.solver.threads; },
-                            "OpenMP threads for the explicit step; 0 = all cores. The step is still serial: the key is read and checked, so that site files need not change when it runs in parallel."));
+                            "OpenMP threads for the explicit step; 0 = all cores (or OMP_NUM_THREADS). Results do not depend on it."));
+  keys.push_back(real<S>("solver.stiffness_scale", dimensionless, closed(1e-6, 1),
+                         [](auto& s) -> auto& { return s.solver.stiffness_scale; },
+                         "Multiplies every material's elastic moduli (E, hence K and G): below 1 the time step grows as 1/sqrt(scale) at the cost of larger elastic strains (docs/validation.md measures the error)."));
+  keys.push_back(real<S>("solver.debug_time_step_s", second, closed(0, 1e3),
+                         [](auto& s) -> auto& { return s.solver.debug_time_step; },
+                         "For debugging only: a forced time step instead of the automatic CFL step (0 = automatic). Beyond the CFL limit the run becomes unstable, and the guards stop it."));
+  keys.push_back(real<S>("solver.time_step_floor", dimensionless, open(0, 1),
+                         [](auto& s) -> auto& { return s.solver.time_step_floor; },
+                         "The run stops when the automatic time step falls below this fraction of its value at release (speeds out of bounds)."));
+  keys.push_back(real<S>("solver.energy_rise_limit", dimensionless, open(0, 1),
+                         [](auto& s) -> auto& { return s.solver.energy_rise_limit; },
+                         "The run stops when the total energy rises above its initial value plus the external work by more than this fraction of the work done by gravity (energy created: an instability)."));
   // [initial]
   keys.push_back(choice<S, InitialStress>("initial.method", {"k0", "gravity"},
                                           [](auto& s) -> auto& { return s.initial.method; },
@@ -250,6 +262,9 @@ std::vector<SiteKey> make_site_keys() {
                             "Write VTK frames (points and grid) and run.pvd."));
   keys.push_back(boolean<S>("output.summary_png", [](auto& s) -> auto& { return s.output.summary_png; },
                             "Write the one-figure summary of the run."));
+  keys.push_back(real<S>("output.checkpoint_interval_s", second, closed(0, 1e6),
+                         [](auto& s) -> auto& { return s.output.checkpoint_interval; },
+                         "Simulated time between checkpoints (OUT/checkpoint.h5, for --resume); 0 = only at the end, on Ctrl-C/SIGTERM and when a guard stops the run."));
   // [metrics]
   keys.push_back(real<S>("metrics.front_threshold", of_height, open(0, 1),
                          [](auto& s) -> auto& { return s.metrics.front_threshold; },

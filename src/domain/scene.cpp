@@ -59,7 +59,11 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   scene.grid.points_per_cell = site.grid.points_per_cell;
   scene.grid.seeding = site.grid.seeding;
 
-  for (const auto& material_file : site.materials) scene.materials.push_back(make_material(material_file));
+  for (config::MaterialConfig material_file : site.materials) {
+    // The stiffness option: softer elastic moduli, a longer time step (solver.stiffness_scale).
+    material_file.youngs_modulus *= site.solver.stiffness_scale;
+    scene.materials.push_back(make_material(material_file));
+  }
   Zone column;
   column.name = "column";
   column.material = 0;
@@ -119,6 +123,11 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   }
   physics.active.push_back("objective stress update (polar decomposition, C2009 eqs. 6-8)");
   if (site.solver.fbar) physics.active.push_back("F-bar (cell-averaged volume change)");
+  if (site.solver.stiffness_scale != 1.0) {
+    std::ostringstream scaled;
+    scaled << "elastic moduli scaled by " << site.solver.stiffness_scale << " (solver.stiffness_scale)";
+    physics.active.push_back(scaled.str());
+  }
   physics.active.push_back(site.base.model == config::BaseModel::coulomb
                                ? "Coulomb friction on the base (phi_b = " + degrees(site.base.friction_angle) + ")"
                                : "no-slip base with a weakened layer " + std::to_string(site.base.layer_cells) +
