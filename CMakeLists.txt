@@ -15,9 +15,11 @@ option(RUNOUT_BUILD_TESTS "Build the test suite" ON)
 option(RUNOUT_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(RUNOUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# Undefined behaviour must stop the program (a signal or non-zero status the fuzzer sees), not
+# just print and go on: hence -fno-sanitize-recover, in both the compile and the link flags.
 if(RUNOUT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
