@@ -39,15 +39,18 @@ config::SiteConfig step_site(double cell_size) {
 }
 
 // Angle to the horizontal, in degrees, of the principal axis of the points above the 95th
-// percentile of plastic strain (a total least-squares line, insensitive to which axis is "x").
-double failure_plane_angle(const core::Points& points) {
-  std::vector<double> sorted = points.eps_p;
+// percentile of the plastic strain accumulated since release (a total least-squares line,
+// insensitive to which axis is "x"); the K0 relaxation with the gate closed is not the collapse.
+double failure_plane_angle(const core::Points& points, const std::vector<double>& eps_p_at_release) {
+  std::vector<double> strain(points.size());
+  for (std::size_t p = 0; p < points.size(); ++p) strain[p] = points.eps_p[p] - eps_p_at_release[p];
+  std::vector<double> sorted = strain;
   std::sort(sorted.begin(), sorted.end());
   const double threshold = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
   Vec2 mean = Vec2::Zero();
   int n = 0;
   for (std::size_t p = 0; p < points.size(); ++p) {
-    if (points.eps_p[p] > threshold) {
+    if (strain[p] > threshold) {
       mean += points.x[p];
       ++n;
     }
@@ -55,7 +58,7 @@ double failure_plane_angle(const core::Points& points) {
   mean /= n;
   Mat2 scatter = Mat2::Zero();
   for (std::size_t p = 0; p < points.size(); ++p) {
-    if (points.eps_p[p] > threshold) scatter += (points.x[p] - mean) * (points.x[p] - mean).transpose();
+    if (strain[p] > threshold) scatter += (points.x[p] - mean) * (points.x[p] - mean).transpose();
   }
   Eigen::SelfAdjointEigenSolver<Mat2> eigen(scatter);
   const Vec2 direction = eigen.eigenvectors().col(1);
@@ -64,19 +67,26 @@ double failure_plane_angle(const core::Points& points) {
 
 class StepCollapseEarly : public ::testing::TestWithParam<double> {};
 
-// Disabled: it fails, and is kept to show by how much. At t = 0.1 s the plastic strain has spread
-// over the whole lower column and its 95th percentile sits at the toe, so the fitted line is not
-// the Rankine plane (measured 49 deg at h = L_ini/15, 20-22 deg at h = L_ini/24; docs/validation.md).
-// Run with --gtest_also_run_disabled_tests.
+// Disabled: it fails, and is kept to show by how much. At t = 0.1 s the points above the 95th
+// percentile form one compact cluster at the gate's foot (x = 0.13-0.22 m, z < 0.09 m), where
+// the whole column above is squeezed out along the base; the band from the gate's foot is
+// not where the strain is largest, and the "line" fitted is the cluster's elongation. Measured
+// 2026-12-13 (relaxation leaves eps_p = 0, so "since release" equals the total here):
+//   h = L_ini/15: Coulomb base phi_b = 30: 79 deg; 20: 72; 10: 30; weak layer phi_b = 30: 79;
+//                 20: 68; 10: 61 deg.
+//   h = L_ini/24: Coulomb 30: 22 deg; 20: 18; weak layer 10: 21 deg.
+// The map of eps_p over the initial positions shows the unstrained wedge at the back wall
+// bounded at ~30-36 deg, not 60. Run with --gtest_also_run_disabled_tests.
 TEST_P(StepCollapseEarly, DISABLED_FailurePlaneIsRankine) {
   const domain::Scene scene = domain::build_scene(step_site(GetParam()));
   core::Simulation simulation(scene);
   const std::size_t n_points = simulation.points().size();
   simulation.form_initial_state();
+  const std::vector<double> eps_p_at_release = simulation.points().eps_p;
   while (simulation.time() < 0.1) simulation.step();
   EXPECT_EQ(simulation.points().size(), n_points);
   const double phi = 30.0;
-  const double angle = failure_plane_angle(simulation.points());
+  const double angle = failure_plane_angle(simulation.points(), eps_p_at_release);
   RecordProperty("failure_plane_angle_deg", std::to_string(angle));
   EXPECT_GE(angle, 45.0 + phi / 4.0);
   EXPECT_LE(angle, 45.0 + phi / 2.0 + 3.0);
