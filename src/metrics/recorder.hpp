@@ -2,6 +2,7 @@
 // What a run reports over time and at its end (ARCHITECTURE.md, "What a run reports").
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/simulation.hpp"
@@ -47,6 +48,17 @@ class Recorder {
   Recorder(const core::Simulation& simulation);
 
   void sample(const core::Simulation& simulation, double time_step);
+  // The samples and the initial sums of a run resumed from its checkpoint, so that the time series,
+  // the arrest test and the relative changes go on as if the run had never stopped (the sums are
+  // restored, not recomputed: summed over the points in another order they could differ in the
+  // last bit).
+  void restore(std::vector<Sample> samples, double initial_mass, double initial_volume) {
+    samples_ = std::move(samples);
+    initial_mass_ = initial_mass;
+    initial_volume_ = initial_volume;
+  }
+  double initial_mass() const { return initial_mass_; }      // kg/m, at release
+  double initial_volume() const { return initial_volume_; }  // m2, sum of the points' initial areas
   // The run may stop: the front has arrested (still for the arrest window) and every point has
   // been slower than the stop speed for the stop window (ARCHITECTURE.md, "Front and stop").
   bool arrested() const;
