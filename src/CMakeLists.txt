@@ -22,6 +22,7 @@ runout_module(metrics PUBLIC runout_core)
 runout_module(io PUBLIC runout_metrics runout_core
               PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage
                       VTK::RenderingFreeType HDF5::HDF5 nlohmann_json::nlohmann_json)
+target_link_libraries(runout_io PRIVATE MPI::MPI_C)  # hdf5.h of the OpenMPI build includes mpi.h
 target_compile_definitions(runout_config PUBLIC
   RUNOUT_VERSION="${PROJECT_VERSION}" RUNOUT_GIT_REVISION="${RUNOUT_GIT_REVISION}"
   RUNOUT_MATERIALS_DIR="${PROJECT_SOURCE_DIR}/materials")

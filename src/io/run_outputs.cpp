@@ -1,12 +1,16 @@
 #include "io/run_outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "io/atomic_file.hpp"
 #include "io/csv_table.hpp"
 #include "io/json_object.hpp"
+#include "io/output_error.hpp"
 #include "io/pvd_series.hpp"
 #include "io/summary_figure.hpp"
 #include "io/vtk_grid.hpp"
@@ -45,6 +49,62 @@ RunOutputs::RunOutputs(std::filesystem::path folder, RunProvenance provenance)
 }
 
 RunOutputs::~RunOutputs() = default;
+
+void RunOutputs::resume(const WrittenOutputs& written, const metrics::Recorder& recorder) {
+  namespace fs = std::filesystem;
+  // run.pvd as on disk, less the frames after the checkpoint's last one (every later frame has a
+  // later time, since time grows with each step); rebuilt from the checkpoint's list if that does
+  // not give it back (a missing or different run.pvd).
+  const fs::path pvd_file = folder_ / "run.pvd";
+  bool series_restored = false;
+  if (fs::is_regular_file(pvd_file)) {
+    try {
+      PvdSeries on_disk = PvdSeries::read(pvd_file);
+      on_disk.remove_after(written.last_frame_time);
+      const auto& frames = on_disk.frames();
+      series_restored = frames.size() == written.frames.size() &&
+                        std::equal(frames.begin(), frames.end(), written.frames.begin(), [](const auto& a, const auto& b) {
+                          return a.time == b.time && a.file == b.file && a.part == b.part;
+                        });
+      if (series_restored) state_->series = std::move(on_disk);
+    } catch (const OutputError&) {
+      series_restored = false;
+    }
+  }
+  if (!series_restored) {
+    state_->series = PvdSeries(pvd_file);
+    for (const auto& frame : written.frames) state_->series.add(frame.time, frame.file, frame.part);
+    if (written.frames.empty()) state_->series.write();
+  }
+  state_->n_frames = written.n_frames;
+  state_->last_frame_time = written.last_frame_time;
+  // Frame files a run wrote after its checkpoint, numbered from n_frames on: the resumed run
+  // writes its own under these names; any left over would be listed nowhere.
+  static const std::regex frame_file(R"((points|grid)_([0-9]+)\.(vtp|vti))");
+  std::vector<fs::path> later_frames;
+  for (const auto& entry : fs::directory_iterator(folder_ / "frames")) {
+    std::smatch match;
+    const std::string name = entry.path().filename().string();
+    if (std::regex_match(name, match, frame_file) && std::stol(match[2].str()) >= written.n_frames) {
+      later_frames.push_back(entry.path());
+    }
+  }
+  for (const auto& file : later_frames) fs::remove(file);
+  state_->profile_rows = written.profile_rows;
+  write_csv_atomically(folder_ / "profiles.csv", {"time_s", "x_m", "thickness_m", "surface_m"}, state_->profile_rows);
+  write_timeseries(recorder);
+}
+
+void RunOutputs::continue_log() {
+  std::vector<std::string> earlier_lines;
+  std::ifstream log_file(folder_ / "run.log");
+  for (std::string line; std::getline(log_file, line);) earlier_lines.push_back(line);
+  state_->log_lines.insert(state_->log_lines.begin(), earlier_lines.begin(), earlier_lines.end());
+}
+
+WrittenOutputs RunOutputs::written() const {
+  return {state_->series.frames(), state_->profile_rows, state_->n_frames, state_->last_frame_time};
+}
 
 int RunOutputs::n_frames() const { return state_->n_frames; }
 double RunOutputs::last_frame_time() const { return state_->last_frame_time; }
@@ -182,6 +242,7 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("date_utc", provenance_.date_utc)
       .set("site_file", provenance_.site_file)
       .set("command_line", provenance_.command_line);
+  if (!provenance_.resumed_from.empty()) provenance.set("resumed_from", provenance_.resumed_from);
   JsonObject root;
   root.set("site", scene.config.name)
       .set("aspect_ratio", s.aspect_ratio)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/simulation.hpp"
+#include "io/pvd_series.hpp"
 #include "metrics/recorder.hpp"
 
 namespace runout::io {
@@ -21,13 +22,34 @@ struct RunProvenance {
   std::string date_utc;
   std::string site_file;
   std::string command_line;
+  std::string resumed_from;  // empty, or the checkpoint a resumed run continued from
+};
+
+// What the outputs of a run hold so far (saved in its checkpoint): run.pvd's frames and
+// profiles.csv's rows (time_s, x_m, thickness_m, surface_m).
+struct WrittenOutputs {
+  std::vector<PvdFrame> frames;
+  std::vector<std::vector<double>> profile_rows;
+  int n_frames = 0;
+  double last_frame_time = -1.0;  // s; negative before the first frame
 };
 
 class RunOutputs {
  public:
-  // The folder must exist and be empty (the command line checks and creates it).
+  // The folder must exist and be empty (the command line checks and creates it), unless the run
+  // is resumed (resume()).
   RunOutputs(std::filesystem::path folder, RunProvenance provenance);
   ~RunOutputs();
+
+  // Continues the outputs of a run in the folder from its checkpoint: run.pvd, profiles.csv and
+  // timeseries.csv are rewritten to hold exactly what they held when the checkpoint was taken
+  // (what a killed or interrupted run wrote after it is forgotten, and frames numbered from
+  // written.n_frames on are removed, to be written again).
+  void resume(const WrittenOutputs& written, const metrics::Recorder& recorder);
+  // Keeps the lines already in the folder's run.log: the next ones are appended to them. Call it
+  // before the first log() of a resumed run.
+  void continue_log();
+  WrittenOutputs written() const;
 
   void write_terrain(const core::Simulation& simulation);
   // A frame of every point field and of the grid, appended to run.pvd; the deposit profile at this
