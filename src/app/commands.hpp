@@ -13,6 +13,7 @@ constexpr int exit_interrupted = 130;
 struct RunOptions {
   std::string site;
   std::string output;
+  std::string resume;  // OUT of an interrupted run, to continue from OUT/checkpoint.h5
   std::vector<std::string> overrides;
   bool overwrite = false;
   bool quiet = false;

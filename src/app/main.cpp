@@ -2,10 +2,12 @@
 //
 //   runout run sites/step_collapse -o out/step          # simulate, write OUT (see docs/)
 //   runout run sites/step_collapse --set step.aspect_ratio=10 --set grid.cell_size_m=0.01
+//   runout run sites/step_collapse --resume out/step    # continue an interrupted run (docs/checkpoint.md)
 //   runout check sites/step_collapse                    # validate and say what would run
 //
 // Exit status: 0 done; 2 bad input (file, line, key and what is allowed are printed; nothing is
-// written); 3 the simulation could not go on (the reason is printed and logged); 130 interrupted.
+// written); 3 the simulation could not go on (the reason is printed and logged); 130 interrupted
+// (SIGINT/SIGTERM: OUT/checkpoint.h5 is written first, and --resume OUT continues).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -21,10 +23,17 @@ int main(int argc, char** argv) {
   RunOptions run;
   auto* run_command = cli.add_subcommand("run", "Simulate a site and write its outputs");
   run_command->add_option("SITE", run.site, "Site folder (holding site.toml) or a .toml file")->required();
-  run_command->add_option("-o,--output", run.output, "Output folder (default: out/<site name>)");
+  auto* output_option = run_command->add_option("-o,--output", run.output, "Output folder (default: out/<site name>)");
   run_command->add_option("--set", run.overrides, "Override a site key: KEY=VALUE, e.g. step.height_m=1.0")
       ->take_all();
-  run_command->add_flag("--overwrite", run.overwrite, "Replace the outputs of an earlier run in OUT");
+  auto* overwrite_flag = run_command->add_flag("--overwrite", run.overwrite, "Replace the outputs of an earlier run in OUT");
+  run_command
+      ->add_option("--resume", run.resume,
+                   "Continue the interrupted run whose outputs are in OUT from OUT/checkpoint.h5 (give the same "
+                   "SITE and --set options)")
+      ->type_name("OUT")
+      ->excludes(output_option)
+      ->excludes(overwrite_flag);
   run_command->add_flag("-q,--quiet", run.quiet, "No progress on stderr");
 
   CheckOptions check;

@@ -1,25 +1,33 @@
-// `runout run`: the whole path of a run, from the site file to the outputs.
+// `runout run`: the whole path of a run, from the site file to the outputs, and its continuation
+// from OUT/checkpoint.h5 with --resume (docs/checkpoint.md).
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
+#include <regex>
 #include <sstream>
+#include <stdexcept>
 
 #include "app/commands.hpp"
 #include "app/errors.hpp"
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
+#include "io/checkpoint.hpp"
 #include "io/run_outputs.hpp"
 #include "metrics/recorder.hpp"
 
 namespace runout::app {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::atomic<bool> interrupt_requested{false};
 extern "C" void request_interrupt(int) { interrupt_requested = true; }
@@ -33,12 +41,40 @@ std::string utc_now() {
   return text;
 }
 
+constexpr const char* checkpoint_name = "checkpoint.h5";
+
 // The files a run writes; --overwrite removes exactly these, nothing else of the user's.
 const char* const run_files[] = {"run.pvd", "terrain.vtp", "metrics.json", "timeseries.csv", "profiles.csv",
-                                 "summary.png", "run.log", "checkpoint.h5"};
+                                 "summary.png", "run.log", checkpoint_name};
 
-void prepare_output_folder(const std::filesystem::path& folder, bool overwrite) {
-  namespace fs = std::filesystem;
+bool is_frame_file(const std::string& name) {
+  return (name.starts_with("points_") && name.ends_with(".vtp")) || (name.starts_with("grid_") && name.ends_with(".vti"));
+}
+
+bool is_run_file(const std::string& name) {
+  for (const char* run_file : run_files) {
+    if (name == run_file) return true;
+  }
+  return is_frame_file(name);
+}
+
+// The temporaries of the atomic writes (".<name>.tmp.<pid>.<n>", io/atomic_file.hpp) that a killed
+// run left behind in the folder and its frames: never outputs, removed before a run writes there.
+void remove_stale_temporaries(const fs::path& folder) {
+  static const std::regex temporary(R"(\.(.+)\.tmp\.[0-9]+\.[0-9]+)");
+  for (const fs::path& place : {folder, folder / "frames"}) {
+    if (!fs::is_directory(place)) continue;
+    for (const auto& entry : fs::directory_iterator(place)) {
+      std::smatch match;
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file() && std::regex_match(name, match, temporary) && is_run_file(match[1].str())) {
+        fs::remove(entry.path());
+      }
+    }
+  }
+}
+
+void prepare_output_folder(const fs::path& folder, bool overwrite) {
   if (fs::exists(folder) && !fs::is_directory(folder)) {
     throw InputError("output " + folder.string() + " exists and is not a folder");
   }
@@ -48,13 +84,11 @@ void prepare_output_folder(const std::filesystem::path& folder, bool overwrite) 
                        " is not empty (an earlier run?): choose another -o, or add --overwrite to replace "
                        "the outputs of a run there");
     }
+    remove_stale_temporaries(folder);
     for (const char* name : run_files) fs::remove(folder / name);
     if (fs::is_directory(folder / "frames")) {
       for (const auto& entry : fs::directory_iterator(folder / "frames")) {
-        const std::string name = entry.path().filename().string();
-        const bool frame = (name.starts_with("points_") && name.ends_with(".vtp")) ||
-                           (name.starts_with("grid_") && name.ends_with(".vti"));
-        if (frame) fs::remove(entry.path());
+        if (is_frame_file(entry.path().filename().string())) fs::remove(entry.path());
       }
     }
   }
@@ -63,16 +97,22 @@ void prepare_output_folder(const std::filesystem::path& folder, bool overwrite) 
 
 class Progress {
  public:
-  Progress(bool quiet, double end_time) : quiet_(quiet), end_time_(end_time), interactive_(isatty(STDERR_FILENO)) {}
+  // A resumed run starts at start_time after start_steps: rates count this session's steps only.
+  Progress(bool quiet, double end_time, double start_time, long start_steps)
+      : quiet_(quiet),
+        end_time_(end_time),
+        start_time_(start_time),
+        start_steps_(start_steps),
+        interactive_(isatty(STDERR_FILENO)) {}
   void update(const core::Simulation& simulation, bool force = false) {
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     if (!force && since < (interactive_ ? 0.5 : 10.0)) return;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0.0 ? simulation.n_steps() / elapsed : 0.0;
+    const double rate = elapsed > 0.0 ? (simulation.n_steps() - start_steps_) / elapsed : 0.0;
     const double t = simulation.time();
-    const double remaining = t > 0.0 ? elapsed * (end_time_ - t) / t : 0.0;
+    const double remaining = t > start_time_ ? elapsed * (end_time_ - t) / (t - start_time_) : 0.0;
     std::ostringstream line;
     line << std::fixed << std::setprecision(3) << "t = " << t << " / " << end_time_ << " s, " << simulation.n_steps()
          << " steps, " << std::setprecision(0) << rate << " steps/s, at most " << remaining << " s left";
@@ -86,6 +126,8 @@ class Progress {
  private:
   bool quiet_;
   double end_time_;
+  double start_time_;
+  long start_steps_;
   bool interactive_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_{};
@@ -111,78 +153,221 @@ std::string summary_text(const metrics::Summary& s, double wall_time) {
   return text.str();
 }
 
-int run(const RunOptions& options) {
-  const config::SiteConfig site = config::load_site(options.site, options.overrides);
-  const domain::Scene scene = domain::build_scene(site);
-  core::Simulation simulation(scene);
-  const std::filesystem::path folder = options.output.empty() ? std::filesystem::path("out") / site.name
-                                                               : std::filesystem::path(options.output);
-  prepare_output_folder(folder, options.overwrite);
+// RUNOUT_DEBUG_SIGINT_AT_STEP=N raises SIGINT right after step N (docs/checkpoint.md, "Testing"):
+// the path of a user's Ctrl-C, handler included, at a step a test can reproduce. Negative: unset.
+long debug_interrupt_step() {
+  const char* text = std::getenv("RUNOUT_DEBUG_SIGINT_AT_STEP");
+  if (text == nullptr) return -1;
+  char* end = nullptr;
+  const long step = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || step < 1) {
+    throw InputError(std::string("RUNOUT_DEBUG_SIGINT_AT_STEP='") + text + "' is not a step number (1, 2, ...)");
+  }
+  return step;
+}
 
-  io::RunOutputs outputs(folder, {RUNOUT_VERSION, RUNOUT_GIT_REVISION, site.config_hash, utc_now(),
-                                  site.file.string(), options.command_line});
-  outputs.log("runout " + version_text() + ", " + utc_now());
-  outputs.log("command: " + options.command_line);
-  outputs.log("site: " + site.file.string() + " (config hash " + site.config_hash + ")");
-  for (const auto& physics : scene.physics.active) outputs.log("runs: " + physics);
-  for (const auto& [what, why] : scene.physics.left_out) outputs.log("left out: " + what + " (" + why + ")");
-  outputs.log(std::to_string(simulation.points().size()) + " points, " +
-              std::to_string(simulation.grid().geometry.n_cells()) + " cells of " +
-              std::to_string(scene.grid.cell_size) + " m");
+// The checkpoint of the run in `folder`, checked against the site before anything there changes:
+// a missing, damaged or foreign checkpoint stops the command (status 2), never a fresh start.
+io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteConfig& site) {
+  if (!fs::is_directory(folder)) {
+    throw InputError("cannot resume: " + folder.string() + " is not a folder (give the output folder of a run)");
+  }
+  const fs::path file = folder / checkpoint_name;
+  if (!fs::exists(file)) {
+    throw InputError("cannot resume: there is no " + file.string() +
+                     " (the run stopped before its first checkpoint, or the folder holds no run); nothing was "
+                     "changed: to start again, run with -o " + folder.string() + " --overwrite");
+  }
+  io::Checkpoint checkpoint;
+  try {
+    checkpoint = io::read_checkpoint(file);
+  } catch (const io::CheckpointError& error) {
+    throw InputError(std::string("cannot resume from a damaged checkpoint: ") + error.what() +
+                     "; nothing was changed in " + folder.string());
+  }
+  const auto& saved = checkpoint.provenance;
+  if (saved.config_hash != site.config_hash) {
+    throw InputError("cannot resume: the site's config hash " + site.config_hash + " (" + site.file.string() +
+                     " with the --set options given) is not the checkpoint's " + saved.config_hash + " (" +
+                     saved.site_file + ", command: " + saved.command_line +
+                     "): resume with the same site file and --set options");
+  }
+  if (checkpoint.status == io::RunStatus::finished) {
+    throw InputError("nothing to resume: the run in " + folder.string() + " has finished (" + checkpoint.stop_reason +
+                     ")");
+  }
+  if (checkpoint.status == io::RunStatus::failed) {
+    throw InputError("cannot resume: the run in " + folder.string() + " stopped (" + checkpoint.stop_reason +
+                     "), and with the same settings it would stop again at the same step; " + file.string() +
+                     " holds its last good state (docs/checkpoint.md)");
+  }
+  return checkpoint;
+}
 
-  const auto wall_start = std::chrono::steady_clock::now();
+std::string checkpoint_text(const io::Checkpoint& checkpoint) {
+  std::ostringstream text;
+  text << std::setprecision(6) << "checkpoint.h5 at t = " << checkpoint.simulation.time << " s, step "
+       << checkpoint.simulation.n_steps << " (" << io::to_string(checkpoint.status) << ", written "
+       << checkpoint.written_utc << ")";
+  return text.str();
+}
+
+// The loop's schedule: simulated times of the next sample, frame and checkpoint, s.
+struct Schedule {
+  double next_sample = 0.0;
+  double next_frame = 0.0;
+  double next_checkpoint = 0.0;
+};
+
+// The first time past t of an event every `interval` that was due at `next`, in its phase.
+double next_after(double next, double interval, double t) {
+  return next + interval * std::ceil((t - next) / interval + 1e-12);
+}
+
+core::RelaxationReport form_initial_state(core::Simulation& simulation, io::RunOutputs& outputs, bool quiet) {
   const core::RelaxationReport relaxation = simulation.form_initial_state();
   std::ostringstream relaxed;
   relaxed << "initial state: " << relaxation.n_steps << " relaxation steps, out-of-balance " << relaxation.out_of_balance
           << " (tolerance " << relaxation.tolerance << ")" << (relaxation.converged ? "" : " NOT CONVERGED");
   outputs.log(relaxed.str());
-  if (!relaxation.converged && !options.quiet) std::cerr << "warning: " << relaxed.str() << "\n";
+  if (!relaxation.converged && !quiet) std::cerr << "warning: " << relaxed.str() << "\n";
+  return relaxation;
+}
+
+int run(const RunOptions& options) {
+  const long interrupt_at_step = debug_interrupt_step();
+  const config::SiteConfig site = config::load_site(options.site, options.overrides);
+  const domain::Scene scene = domain::build_scene(site);
+  core::Simulation simulation(scene);
+  const bool resuming = !options.resume.empty();
+  std::optional<io::Checkpoint> resumed;
+  fs::path folder;
+  if (resuming) {
+    folder = options.resume;
+    resumed = checkpoint_to_resume(folder, site);
+    try {
+      simulation.restore(resumed->simulation);
+    } catch (const std::invalid_argument& error) {
+      throw InputError("cannot resume: " + (folder / checkpoint_name).string() + " does not fit the site: " +
+                       error.what());
+    }
+    remove_stale_temporaries(folder);
+  } else {
+    folder = options.output.empty() ? fs::path("out") / site.name : fs::path(options.output);
+    prepare_output_folder(folder, options.overwrite);
+  }
+
+  const io::RunProvenance provenance{RUNOUT_VERSION,      RUNOUT_GIT_REVISION,  site.config_hash,
+                                     utc_now(),           site.file.string(),   options.command_line,
+                                     resuming ? checkpoint_text(*resumed) : ""};
+  io::RunOutputs outputs(folder, provenance);
+  if (resuming) outputs.continue_log();
+  outputs.log("runout " + version_text() + ", " + utc_now());
+  outputs.log("command: " + options.command_line);
+  outputs.log("site: " + site.file.string() + " (config hash " + site.config_hash + ")");
+  const auto wall_start = std::chrono::steady_clock::now();
+  core::RelaxationReport relaxation;
+  if (resuming) {
+    relaxation = resumed->relaxation;
+  } else {
+    for (const auto& physics : scene.physics.active) outputs.log("runs: " + physics);
+    for (const auto& [what, why] : scene.physics.left_out) outputs.log("left out: " + what + " (" + why + ")");
+    outputs.log(std::to_string(simulation.points().size()) + " points, " +
+                std::to_string(simulation.grid().geometry.n_cells()) + " cells of " +
+                std::to_string(scene.grid.cell_size) + " m");
+    relaxation = form_initial_state(simulation, outputs, options.quiet);
+  }
 
   metrics::Recorder recorder(simulation);
-  recorder.sample(simulation, simulation.time_step_estimate());
-  outputs.write_terrain(simulation);
-  outputs.write_frame(simulation, recorder);
+  const auto& output = site.output;
+  Schedule schedule;
+  const fs::path checkpoint_file = folder / checkpoint_name;
+  const auto save_checkpoint = [&](io::RunStatus run_status, const std::string& reason) {
+    io::Checkpoint checkpoint;
+    checkpoint.provenance = provenance;
+    checkpoint.written_utc = utc_now();
+    checkpoint.status = run_status;
+    checkpoint.stop_reason = reason;
+    checkpoint.simulation = simulation.state();
+    checkpoint.relaxation = relaxation;
+    checkpoint.samples = recorder.samples();
+    checkpoint.initial_mass = recorder.initial_mass();
+    checkpoint.initial_volume = recorder.initial_volume();
+    checkpoint.next_sample_time = schedule.next_sample;
+    checkpoint.next_frame_time = schedule.next_frame;
+    checkpoint.next_checkpoint_time = schedule.next_checkpoint;
+    checkpoint.outputs = outputs.written();
+    io::write_checkpoint(checkpoint_file, checkpoint);
+  };
+  if (resuming) {
+    recorder.restore(resumed->samples, resumed->initial_mass, resumed->initial_volume);
+    outputs.resume(resumed->outputs, recorder);
+    outputs.log("resumed from " + provenance.resumed_from);
+    if (resumed->provenance.version != RUNOUT_VERSION || resumed->provenance.git_revision != RUNOUT_GIT_REVISION) {
+      const std::string warning = "the checkpoint was written by runout " + resumed->provenance.version + " (" +
+                                  resumed->provenance.git_revision + "): the run continues, but not necessarily "
+                                  "as that version would have continued it";
+      outputs.log("warning: " + warning);
+      if (!options.quiet) std::cerr << "warning: " << warning << "\n";
+    }
+    schedule = {resumed->next_sample_time, resumed->next_frame_time, resumed->next_checkpoint_time};
+  } else {
+    recorder.sample(simulation, simulation.time_step_estimate());
+    outputs.write_terrain(simulation);
+    outputs.write_frame(simulation, recorder);
+    schedule = {output.sample_interval, output.frame_interval, output.checkpoint_interval};
+    if (output.checkpoint_interval > 0.0) save_checkpoint(io::RunStatus::running, "");  // at release
+  }
 
   std::signal(SIGINT, request_interrupt);
   std::signal(SIGTERM, request_interrupt);
-  const auto& output = site.output;
   const double end_time = site.solver.end_time;
-  double next_sample = output.sample_interval;
-  double next_frame = output.frame_interval;
   std::string stop_reason = "end time reached";
-  Progress progress(options.quiet, end_time);
+  Progress progress(options.quiet, end_time, simulation.time(), simulation.n_steps());
   int status = exit_ok;
   try {
     while (true) {
       const double dt = simulation.step();
       const double t = simulation.time();
-      if (t >= next_sample || t >= end_time) {
+      if (simulation.n_steps() == interrupt_at_step) std::raise(SIGINT);
+      if (t >= schedule.next_sample || t >= end_time) {
         recorder.sample(simulation, dt);
-        next_sample += output.sample_interval * std::ceil((t - next_sample) / output.sample_interval + 1e-12);
+        schedule.next_sample = next_after(schedule.next_sample, output.sample_interval, t);
         if (recorder.arrested()) {
           stop_reason = "all material stopped";
           break;
         }
       }
-      if (output.vtk && t >= next_frame) {
+      if (output.vtk && t >= schedule.next_frame) {
         outputs.write_frame(simulation, recorder);
-        next_frame += output.frame_interval * std::ceil((t - next_frame) / output.frame_interval + 1e-12);
+        schedule.next_frame = next_after(schedule.next_frame, output.frame_interval, t);
       }
       if (t >= end_time) break;
       if (interrupt_requested) {
         stop_reason = "interrupted";
         status = exit_interrupted;
+        save_checkpoint(io::RunStatus::interrupted, stop_reason);
         break;
+      }
+      if (output.checkpoint_interval > 0.0 && t >= schedule.next_checkpoint) {
+        schedule.next_checkpoint = next_after(schedule.next_checkpoint, output.checkpoint_interval, t);
+        save_checkpoint(io::RunStatus::running, "");
       }
       progress.update(simulation);
     }
   } catch (const core::SimulationError& error) {
     stop_reason = std::string("simulation failed: ") + error.what();
     status = exit_simulation_failed;
+    // The step that failed left the points as they were before it (core's guarantee), so this is
+    // the last good state, kept for inspection (docs/checkpoint.md).
+    save_checkpoint(io::RunStatus::failed, stop_reason);
   }
   progress.finish();
+  // The checkpoints of an interrupted or failed run were written above, before this last sample
+  // and frame, so that a resumed run goes on exactly as the uninterrupted one.
   if (recorder.samples().back().step != simulation.n_steps()) recorder.sample(simulation, simulation.time_step_estimate());
   if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder);
+  if (status == exit_ok) save_checkpoint(io::RunStatus::finished, stop_reason);
   const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const metrics::Summary summary = recorder.summary(simulation, stop_reason);
   outputs.write_metrics(summary, relaxation, wall_time, simulation);
@@ -191,6 +376,10 @@ int run(const RunOptions& options) {
   outputs.log(text);
   std::cout << "runout: " << site.name << " -> " << folder.string() << "\n" << text;
   if (status == exit_simulation_failed) std::cerr << "error: " << stop_reason << "\n";
+  if (status == exit_interrupted && !options.quiet) {
+    std::cerr << "interrupted: continue with  runout run " << options.site << " --resume " << folder.string()
+              << "  (and the same --set options)\n";
+  }
   return status;
 }
 

@@ -1,0 +1,451 @@
+// Checkpoint and restart through the built `runout` (docs/checkpoint.md):
+// - restart equivalence: a run interrupted by SIGINT (twice) and resumed each time ends with the
+//   numbers of the uninterrupted run: metrics.json except wall_time_s and provenance, and
+//   timeseries.csv, profiles.csv and run.pvd byte for byte, and its final state (the finished
+//   run's checkpoint) bit for bit. The reference is the uninterrupted run, an execution path
+//   that never reads a checkpoint; the step is a function of the state alone, so equality is
+//   exact (same build, same thread count, both runs in this test's environment).
+// - a run killed (SIGKILL) at 12 random moments leaves every output readable, and the chain of
+//   resumed runs still ends with the uninterrupted run's numbers;
+// - resuming from a missing, damaged, foreign, finished or failed run's checkpoint is refused with
+//   status 2 and a message, and changes nothing in the folder.
+//
+// The site: tests/data/sites/tiny_step (128 points, at least 306 steps to its end at 0.05 s; see
+// run_outputs_test.cpp), with a checkpoint every 0.01 s besides its frames every 0.02 s. The SIGINTs come from RUNOUT_DEBUG_SIGINT_AT_STEP (the
+// process raises SIGINT on itself after that step, through the same handler as a Ctrl-C), so the
+// interrupted steps are the same on every run of the test.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLImageDataReader.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/checkpoint.hpp"
+#include "io/pvd_series.hpp"
+#include "unit/app/runout_process.hpp"
+
+namespace runout::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::ProcessResult;
+using testing::read_whole_file;
+using testing::run_runout;
+using testing::ScratchFolder;
+using testing::snapshot;
+using testing::test_data;
+
+constexpr long expected_points = 128;  // tiny_step: (0.2 / 0.05) (0.4 / 0.05) 2^2
+
+const std::vector<std::string> settings = {"--set", "output.checkpoint_interval_s=0.01"};
+
+std::vector<std::string> run_arguments(const std::vector<std::string>& extra) {
+  std::vector<std::string> arguments = {"run", test_data("sites/tiny_step").string(), "-q"};
+  arguments.insert(arguments.end(), settings.begin(), settings.end());
+  arguments.insert(arguments.end(), extra.begin(), extra.end());
+  return arguments;
+}
+
+// RUNOUT_DEBUG_SIGINT_AT_STEP for the processes started while it lives (they inherit it).
+class InterruptAtStep {
+ public:
+  explicit InterruptAtStep(long step) { ::setenv("RUNOUT_DEBUG_SIGINT_AT_STEP", std::to_string(step).c_str(), 1); }
+  ~InterruptAtStep() { ::unsetenv("RUNOUT_DEBUG_SIGINT_AT_STEP"); }
+  InterruptAtStep(const InterruptAtStep&) = delete;
+  InterruptAtStep& operator=(const InterruptAtStep&) = delete;
+};
+
+json metrics_without_session(const fs::path& output) {
+  json metrics = json::parse(read_whole_file(output / "metrics.json"));
+  metrics.erase("wall_time_s");
+  metrics.erase("provenance");
+  return metrics;
+}
+
+::testing::AssertionResult same_bits(double a, double b) {
+  if (std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " and " << b << " differ";
+}
+
+// The two runs ended in the same place: same numbers, same files listed, same final state.
+void expect_same_run(const fs::path& reference, const fs::path& resumed) {
+  EXPECT_EQ(metrics_without_session(reference), metrics_without_session(resumed));
+  for (const char* file : {"timeseries.csv", "profiles.csv", "run.pvd"}) {
+    EXPECT_EQ(read_whole_file(reference / file), read_whole_file(resumed / file)) << file;
+  }
+  const io::Checkpoint a = io::read_checkpoint(reference / "checkpoint.h5");
+  const io::Checkpoint b = io::read_checkpoint(resumed / "checkpoint.h5");
+  EXPECT_EQ(a.status, io::RunStatus::finished);
+  EXPECT_EQ(b.status, io::RunStatus::finished);
+  EXPECT_EQ(a.simulation.n_steps, b.simulation.n_steps);
+  EXPECT_TRUE(same_bits(a.simulation.time, b.simulation.time));
+  ASSERT_EQ(a.simulation.points.size(), b.simulation.points.size());
+  int differing = 0;
+  for (std::size_t p = 0; p < a.simulation.points.size(); ++p) {
+    const auto& u = a.simulation.points;
+    const auto& v = b.simulation.points;
+    for (int i = 0; i < 2; ++i) {
+      differing += !same_bits(u.x[p][i], v.x[p][i]) + !same_bits(u.v[p][i], v.v[p][i]);
+    }
+    differing += !same_bits(u.sigma[p].xx, v.sigma[p].xx) + !same_bits(u.sigma[p].xz, v.sigma[p].xz) +
+                 !same_bits(u.eps_p[p], v.eps_p[p]) + !same_bits(u.F[p](0, 1), v.F[p](0, 1));
+  }
+  EXPECT_EQ(differing, 0) << "point values that differ between the runs";
+}
+
+class CheckpointResume : public ::testing::Test {
+ protected:
+  // The uninterrupted reference run, once for the suite.
+  static void SetUpTestSuite() {
+    scratch_ = std::make_unique<ScratchFolder>("resume_reference");
+    reference_result_ = run_runout(run_arguments({"-o", reference().string()}), scratch_->path());
+  }
+  static void TearDownTestSuite() { scratch_.reset(); }
+  void SetUp() override { ASSERT_EQ(reference_result_.exit_status, 0) << reference_result_.err; }
+  static fs::path reference() { return scratch_->path() / "reference"; }
+
+  // A run in `output` interrupted by SIGINT after `step`.
+  static ProcessResult interrupted_run(const fs::path& output, long step) {
+    const InterruptAtStep interrupt(step);
+    return run_runout(run_arguments({"-o", output.string()}), output.parent_path());
+  }
+
+  static inline std::unique_ptr<ScratchFolder> scratch_;
+  static inline ProcessResult reference_result_;
+};
+
+TEST_F(CheckpointResume, TheReferenceRunIsLongEnoughToInterruptTwice) {
+  const io::Checkpoint end = io::read_checkpoint(reference() / "checkpoint.h5");
+  // 0.05 s at steps of at most 1.635e-4 s (run_outputs_test.cpp) is at least 306 steps.
+  EXPECT_GE(end.simulation.n_steps, 306);
+  EXPECT_EQ(end.simulation.points.size(), static_cast<std::size_t>(expected_points));
+  EXPECT_EQ(end.stop_reason, "end time reached");
+}
+
+TEST_F(CheckpointResume, InterruptedTwiceAndResumedEndsAsTheUninterruptedRun) {
+  ScratchFolder scratch("resume_twice");
+  const fs::path output = scratch / "out";
+  const ProcessResult first = interrupted_run(output, 101);
+  ASSERT_EQ(first.exit_status, 130) << first.err;  // main.cpp: 130 interrupted
+  const io::Checkpoint at_first = io::read_checkpoint(output / "checkpoint.h5");
+  EXPECT_EQ(at_first.status, io::RunStatus::interrupted);
+  EXPECT_EQ(at_first.simulation.n_steps, 101);
+  // The interrupted run still leaves its metrics at the moment it stopped, saying so.
+  EXPECT_EQ(json::parse(read_whole_file(output / "metrics.json"))["stop_reason"], "interrupted");
+
+  ProcessResult second;
+  {
+    const InterruptAtStep interrupt(222);  // past the resumed step 101, so it fires once, at 222
+    second = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
+  }
+  ASSERT_EQ(second.exit_status, 130) << second.err;
+  EXPECT_EQ(io::read_checkpoint(output / "checkpoint.h5").simulation.n_steps, 222);
+
+  const ProcessResult last = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
+  ASSERT_EQ(last.exit_status, 0) << last.err;
+  expect_same_run(reference(), output);
+  // run.log tells the whole story: both interruptions and both resumptions.
+  const std::string log = read_whole_file(output / "run.log");
+  EXPECT_NE(log.find("resumed from checkpoint.h5 at t = "), std::string::npos) << log;
+  EXPECT_NE(log.find("step 101 (interrupted"), std::string::npos) << log;
+  EXPECT_NE(log.find("step 222 (interrupted"), std::string::npos) << log;
+  const json provenance = json::parse(read_whole_file(output / "metrics.json"))["provenance"];
+  EXPECT_NE(provenance["resumed_from"].get<std::string>().find("step 222"), std::string::npos) << provenance;
+}
+
+TEST_F(CheckpointResume, ResumingWithoutACheckpointIsRefusedAndChangesNothing) {
+  ScratchFolder scratch("resume_missing");
+  const fs::path output = scratch / "out";
+  ASSERT_EQ(interrupted_run(output, 40).exit_status, 130);
+  fs::remove(output / "checkpoint.h5");
+  const auto before = snapshot(output);
+  const ProcessResult result = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
+  EXPECT_EQ(result.exit_status, 2) << result.err;
+  EXPECT_NE(result.err.find("cannot resume: there is no " + (output / "checkpoint.h5").string()), std::string::npos)
+      << result.err;
+  EXPECT_EQ(snapshot(output), before);
+  // Nor is a folder that does not exist created.
+  const ProcessResult nowhere = run_runout(run_arguments({"--resume", (scratch / "nowhere").string()}), scratch.path());
+  EXPECT_EQ(nowhere.exit_status, 2);
+  EXPECT_FALSE(fs::exists(scratch / "nowhere"));
+}
+
+TEST_F(CheckpointResume, ResumingFromADamagedCheckpointIsRefusedAndChangesNothing) {
+  ScratchFolder scratch("resume_damaged");
+  const fs::path output = scratch / "out";
+  ASSERT_EQ(interrupted_run(output, 40).exit_status, 130);
+  const std::string good = read_whole_file(output / "checkpoint.h5");
+  for (const std::string& damaged : {good.substr(0, good.size() / 2), std::string("not a checkpoint at all\n")}) {
+    testing::write_whole_file(output / "checkpoint.h5", damaged);
+    const auto before = snapshot(output);
+    const ProcessResult result = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
+    EXPECT_EQ(result.exit_status, 2) << result.err;
+    EXPECT_NE(result.err.find("error: cannot resume from a damaged checkpoint: " + (output / "checkpoint.h5").string()),
+              std::string::npos)
+        << result.err;
+    EXPECT_EQ(snapshot(output), before) << "a refused resume must not touch the folder";
+  }
+}
+
+TEST_F(CheckpointResume, ResumingWithOtherSettingsIsRefusedNamingBothHashes) {
+  ScratchFolder scratch("resume_other_settings");
+  const fs::path output = scratch / "out";
+  ASSERT_EQ(interrupted_run(output, 40).exit_status, 130);
+  const std::string saved_hash = io::read_checkpoint(output / "checkpoint.h5").provenance.config_hash;
+  const auto before = snapshot(output);
+  const ProcessResult result = run_runout(
+      run_arguments({"--resume", output.string(), "--set", "solver.end_time_s=0.06"}), scratch.path());
+  EXPECT_EQ(result.exit_status, 2) << result.err;
+  EXPECT_NE(result.err.find("is not the checkpoint's " + saved_hash), std::string::npos) << result.err;
+  const std::regex both_hashes(".*config hash ([0-9a-f]{16}) .* checkpoint's ([0-9a-f]{16}) .*\n");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_match(result.err, match, both_hashes)) << result.err;
+  EXPECT_NE(match[1].str(), match[2].str());
+  EXPECT_EQ(snapshot(output), before);
+}
+
+TEST_F(CheckpointResume, AFinishedRunIsNotResumed) {
+  const auto before = snapshot(reference());
+  const ProcessResult result = run_runout(run_arguments({"--resume", reference().string()}), scratch_->path());
+  EXPECT_EQ(result.exit_status, 2) << result.err;
+  EXPECT_NE(result.err.find("nothing to resume: the run in " + reference().string() + " has finished (end time reached)"),
+            std::string::npos)
+      << result.err;
+  EXPECT_EQ(snapshot(reference()), before);
+}
+
+TEST_F(CheckpointResume, ResumeTakesTheFolderItselfNotOutputOrOverwrite) {
+  ScratchFolder scratch("resume_options");
+  for (const char* option : {"-o", "--overwrite"}) {
+    std::vector<std::string> extra = {"--resume", (scratch / "out").string(), option};
+    if (std::string(option) == "-o") extra.push_back((scratch / "other").string());
+    const ProcessResult result = run_runout(run_arguments(extra), scratch.path());
+    EXPECT_EQ(result.exit_status, 2) << option;
+    EXPECT_NE(result.err.find("excludes"), std::string::npos) << result.err;  // CLI11's message
+  }
+  EXPECT_FALSE(fs::exists(scratch / "out"));
+  EXPECT_FALSE(fs::exists(scratch / "other"));
+}
+
+TEST_F(CheckpointResume, AFailedRunKeepsItsLastGoodStateAndIsNotResumed) {
+  // The trigger of failed_run_test.cpp: a step beyond the stability limit of linear elements.
+  ScratchFolder scratch("resume_failed");
+  const fs::path output = scratch / "out";
+  const std::vector<std::string> unstable = {"run", test_data("sites/tiny_step").string(), "-o", output.string(), "-q",
+                                             "--set", "solver.cfl=1", "--set", "grid.shape_function=linear", "--set",
+                                             "solver.velocity_transfer=pic", "--set", "solver.end_time_s=0.1"};
+  const ProcessResult failed = run_runout(unstable, scratch.path());
+  ASSERT_EQ(failed.exit_status, 3) << failed.err;
+  const io::Checkpoint last_good = io::read_checkpoint(output / "checkpoint.h5");
+  EXPECT_EQ(last_good.status, io::RunStatus::failed);
+  EXPECT_EQ(last_good.stop_reason.rfind("simulation failed: ", 0), 0u) << last_good.stop_reason;
+  EXPECT_EQ(last_good.simulation.points.size(), static_cast<std::size_t>(expected_points));
+  for (const auto& x : last_good.simulation.points.x) {
+    EXPECT_TRUE(std::isfinite(x.x()) && std::isfinite(x.y())) << "the last good state holds no NaN";
+  }
+  std::vector<std::string> resume = unstable;
+  resume[2] = "--resume";  // in place of -o
+  const ProcessResult again = run_runout(resume, scratch.path());
+  EXPECT_EQ(again.exit_status, 2) << again.err;
+  EXPECT_NE(again.err.find("it would stop again at the same step"), std::string::npos) << again.err;
+}
+
+// ---- killed at random moments ------------------------------------------------------------------
+
+// Starts RUNOUT_EXE with `arguments` in `folder`, output to /dev/null; returns its pid.
+pid_t start_runout(const std::vector<std::string>& arguments, const fs::path& folder) {
+  std::vector<std::string> argv_text{RUNOUT_EXE};
+  argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& text : argv_text) argv.push_back(text.data());
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    if (null < 0 || ::dup2(null, STDIN_FILENO) < 0 || ::dup2(null, STDOUT_FILENO) < 0 ||
+        ::dup2(null, STDERR_FILENO) < 0 || ::chdir(folder.c_str()) != 0) {
+      ::_exit(127);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return child;
+}
+
+// Waits for the process; its exit status, or 128 + the signal that killed it.
+int wait_for(pid_t child) {
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+bool parses_as_csv(const fs::path& file, std::string* why) {
+  std::istringstream lines(read_whole_file(file));
+  std::string line;
+  if (!std::getline(lines, line) || line.empty()) return *why = "no header", false;
+  const auto columns = std::count(line.begin(), line.end(), ',') + 1;
+  int n_rows = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    long n_cells = 0;
+    while (std::getline(cells, cell, ',')) {
+      char* end = nullptr;
+      std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0') return *why = "cell '" + cell + "' in line " + line, false;
+      ++n_cells;
+    }
+    if (n_cells != columns) return *why = "line with " + std::to_string(n_cells) + " cells: " + line, false;
+    ++n_rows;
+  }
+  if (n_rows == 0) return *why = "no rows", false;
+  return true;
+}
+
+// Every file in the folder is a documented output that reads back whole, or a hidden temporary
+// of an atomic write (which only a killed process leaves, and no output names).
+void expect_every_file_readable(const fs::path& output, const std::string& moment) {
+  SCOPED_TRACE(moment);
+  const std::regex temporary(R"(\..+\.tmp\.[0-9]+\.[0-9]+)");
+  const std::regex frame(R"((points|grid)_[0-9]{4}\.(vtp|vti))");
+  for (const auto& entry : fs::recursive_directory_iterator(output)) {
+    const fs::path& file = entry.path();
+    const std::string name = file.filename().string();
+    const std::string where = fs::relative(file, output).string();
+    if (entry.is_directory()) {
+      EXPECT_EQ(where, "frames");
+      continue;
+    }
+    if (std::regex_match(name, temporary)) continue;
+    std::string why;
+    if (name == "metrics.json") {
+      EXPECT_NO_THROW(EXPECT_TRUE(json::parse(read_whole_file(file)).contains("n_steps"))) << where;
+    } else if (name == "timeseries.csv" || name == "profiles.csv") {
+      EXPECT_TRUE(parses_as_csv(file, &why)) << where << ": " << why;
+    } else if (name == "checkpoint.h5") {
+      try {
+        EXPECT_EQ(io::read_checkpoint(file).simulation.points.size(), static_cast<std::size_t>(expected_points));
+      } catch (const std::exception& error) {
+        ADD_FAILURE() << error.what();
+      }
+    } else if (name == "run.pvd") {
+      try {
+        const io::PvdSeries series = io::PvdSeries::read(file);
+        for (const auto& listed : series.frames()) {
+          EXPECT_TRUE(fs::is_regular_file(output / listed.file)) << "run.pvd lists a missing " << listed.file;
+        }
+      } catch (const std::exception& error) {
+        ADD_FAILURE() << error.what();
+      }
+    } else if (name == "run.log") {
+      const std::string log = read_whole_file(file);
+      EXPECT_TRUE(!log.empty() && log.back() == '\n') << where;
+    } else if (name == "summary.png") {
+      const std::string png = read_whole_file(file);
+      EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n") << where;
+      EXPECT_TRUE(png.size() > 12 && png.substr(png.size() - 8, 4) == "IEND") << where;  // the last chunk, whole
+    } else if (where.starts_with("frames/") && std::regex_match(name, frame) && name.ends_with(".vtp")) {
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName(file.c_str());
+      reader->Update();
+      EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), expected_points) << where;
+      EXPECT_NE(reader->GetOutput()->GetPointData()->GetArray("velocity"), nullptr) << where;
+    } else if (where.starts_with("frames/") && std::regex_match(name, frame)) {
+      vtkNew<vtkXMLImageDataReader> reader;
+      reader->SetFileName(file.c_str());
+      reader->Update();
+      vtkImageData* grid = reader->GetOutput();
+      vtkDataArray* mass = grid->GetPointData()->GetArray("mass_with_wall_images");
+      EXPECT_GT(grid->GetNumberOfPoints(), 0) << where;
+      EXPECT_TRUE(mass != nullptr && mass->GetNumberOfTuples() == grid->GetNumberOfPoints()) << where;
+    } else if (name == "terrain.vtp") {
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName(file.c_str());
+      reader->Update();
+      EXPECT_GE(reader->GetOutput()->GetNumberOfPoints(), 2) << where;
+    } else {
+      ADD_FAILURE() << "an undocumented file: " << where;
+    }
+  }
+}
+
+TEST_F(CheckpointResume, KilledAtTwelveRandomMomentsLeavesEveryFileReadable) {
+  ScratchFolder scratch("resume_killed");
+  const fs::path output = scratch / "out";
+  // How long a whole run takes here, to spread the kills over it (only to choose the moments).
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(wait_for(start_runout(run_arguments({"-o", (scratch / "timing").string()}), scratch.path())), 0);
+  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::mt19937 random(20240501);  // fixed: the same moments on every run of the test
+  std::uniform_real_distribution<double> moment(0.0, run_seconds);
+  bool resumable = false;  // whether the folder holds a checkpoint to resume from
+  int killed_running = 0, resumed = 0, temporaries_left = 0;
+  for (int kill = 0; kill < 12; ++kill) {
+    const double delay = moment(random);
+    const pid_t child = start_runout(
+        run_arguments(resumable ? std::vector<std::string>{"--resume", output.string()}
+                                : std::vector<std::string>{"-o", output.string(), "--overwrite"}),
+        scratch.path());
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    ::kill(child, SIGKILL);
+    const int status = wait_for(child);
+    ASSERT_TRUE(status == 128 + SIGKILL || status == 0) << "status " << status << " at kill " << kill;
+    killed_running += status != 0;
+    resumed += resumable;
+    if (!fs::exists(output)) continue;  // killed before it made the folder
+    for (const auto& entry : fs::recursive_directory_iterator(output)) {
+      temporaries_left += entry.path().filename().string().front() == '.';
+    }
+    expect_every_file_readable(output, "kill " + std::to_string(kill) + " after " + std::to_string(delay) + " s");
+    resumable = false;
+    if (fs::exists(output / "checkpoint.h5")) {
+      const auto status_saved = io::read_checkpoint(output / "checkpoint.h5").status;
+      resumable = status_saved == io::RunStatus::running || status_saved == io::RunStatus::interrupted;
+    }
+  }
+  std::cout << "[          ] " << killed_running << " of 12 runs killed before their end, " << resumed
+            << " started with --resume; " << temporaries_left << " temporaries of torn writes seen\n";
+  EXPECT_GT(killed_running, 0) << "every run ended before its kill: the test saw no killed run";
+  // Whatever the kills left, the run ends as the uninterrupted one.
+  const ProcessResult last = run_runout(
+      run_arguments(resumable ? std::vector<std::string>{"--resume", output.string()}
+                              : std::vector<std::string>{"-o", output.string(), "--overwrite"}),
+      scratch.path());
+  ASSERT_EQ(last.exit_status, 0) << last.err;
+  expect_every_file_readable(output, "after the last run");
+  for (const auto& entry : fs::recursive_directory_iterator(output)) {
+    EXPECT_NE(entry.path().filename().string().front(), '.') << "a resumed run clears the temporaries: " << entry.path();
+  }
+  expect_same_run(reference(), output);
+}
+
+}  // namespace
+}  // namespace runout::app
