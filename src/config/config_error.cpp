@@ -1,4 +1,5 @@
 #include "config/site_config.hpp"
+#include "config/site_schema.hpp"
 
 namespace runout::config {
 namespace {
@@ -10,7 +11,8 @@ std::string compose(const std::filesystem::path& file, int line, const std::stri
   std::string text = file.string();
   if (line > 0) text.append(":").append(std::to_string(line));
   text.append(": ");
-  if (!key.empty()) text.append("key '").append(key).append("': ");
+  // A key of garbage (a megabyte long) is quoted short; key() keeps it whole.
+  if (!key.empty()) text.append("key '").append(schema::excerpt(key, 200)).append("': ");
   return text.append(message);
 }
 

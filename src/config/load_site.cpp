@@ -21,6 +21,7 @@ using schema::KeySpec;
 using schema::Presence;
 using schema::Value;
 using schema::ValueType;
+using schema::excerpt;
 using schema::format_number;
 
 // Where the values of --set come from, in messages.
@@ -89,7 +90,7 @@ std::string describe_toml(const toml::value& value) {
     case toml::value_t::floating:
       return format_number(value.as_floating());
     case toml::value_t::string:
-      return "the string \"" + value.as_string().str + "\"";
+      return "the string \"" + excerpt(value.as_string().str) + "\"";
     case toml::value_t::array:
       return "an array";
     case toml::value_t::table:
@@ -113,9 +114,19 @@ std::string about(std::string problem, const Key& key) {
   return end_sentence(problem) + " " + key.help;
 }
 
+// A number matched by the patterns below. std::strtod, not std::stod: stod throws on underflow
+// ("0.000...1%"), and a hint must never fail.
+double parse_number(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
+
+// Longest line or text the regular expressions below look at (see hint_for_number_text).
+constexpr std::size_t longest_hinted_text = 200;
+
 // Why a quoted text is not the number it looks like (the usual 2 a.m. slips), with the line to
 // write instead.
 std::string hint_for_number_text(const std::string& text, const std::string& leaf, const std::string& unit) {
+  // A number a person writes is short; std::regex (libstdc++) recurses once per character it
+  // matches, so a text of 100,000 digits would overflow the stack.
+  if (text.size() > longest_hinted_text) return {};
   static const std::regex plain_number(R"(\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*)");
   static const std::regex number_with_unit(R"(\s*([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)\s*([A-Za-z/0-9]+)\s*)");
   static const std::regex comma_decimal(R"(\s*[-+]?\d+,\d+\s*)");
@@ -136,9 +147,24 @@ std::string hint_for_number_text(const std::string& text, const std::string& lea
   }
   if (std::regex_match(text, match, percent)) {
     return "; write a percent as a fraction (" + trim(text) + " -> " + leaf + " = " +
-           format_number(std::stod(match[1]) / 100.0) + ")";
+           format_number(parse_number(match[1]) / 100.0) + ")";
   }
   return {};
+}
+
+// A line of toml11's report made short enough for the regular expressions (see
+// hint_for_number_text): runs of one character (the spaces before a column marker, the ~~~ under a
+// long token) squeezed to 8, then the rest cut.
+std::string shortened(const std::string& line) {
+  if (line.size() <= longest_hinted_text) return line;
+  constexpr std::size_t longest_run = 8;
+  std::string squeezed;
+  std::size_t run = 0;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    run = k > 0 && line[k] == line[k - 1] ? run + 1 : 1;
+    if (run <= longest_run) squeezed += line[k];
+  }
+  return excerpt(squeezed, longest_hinted_text);
 }
 
 // toml11's multi-line report ("[error] toml::parse_table: invalid line format / --> file / 5 |
@@ -148,7 +174,9 @@ std::string clean_toml_message(const std::string& what) {
   static const std::regex colour("\x1b\\[[0-9;]*m");
   static const std::regex source_line(R"(^\s*(\d+) \| (.*)$)");
   static const std::regex marker_line(R"(^\s*\| *[\^~]+-* ?(.*)$)");
-  const std::string text = std::regex_replace(what, colour, "");
+  std::string text;
+  std::istringstream raw_lines(what);
+  for (std::string raw; std::getline(raw_lines, raw);) text += std::regex_replace(shortened(raw), colour, "") + "\n";
   std::istringstream lines(text);
   std::string headline;
   std::getline(lines, headline);
@@ -176,7 +204,7 @@ std::string clean_toml_message(const std::string& what) {
   // The hints quote the offending line as it should read.
   const std::string offending = sources.empty() ? std::string{} : sources.back();
   static const std::regex comma_decimal(R"(^([\w.-]+)\s*=\s*([-+]?\d+),(\d+)\s*(#.*)?$)");
-  static const std::regex percent(R"(^([\w.-]+)\s*=\s*([-+]?[\d.]+)\s*%)");
+  static const std::regex percent(R"(^([\w.-]+)\s*=\s*([-+]?(\d+\.?\d*|\.\d+))\s*%)");
   static const std::regex unit_after_number(R"(^([\w.-]+)\s*=\s*([-+]?[\d.]+([eE][-+]?\d+)?)\s+[A-Za-z])");
   static const std::regex bare_word(R"(^([\w.-]+)\s*=\s*([A-Za-z_][A-Za-z0-9_.-]*)\s*(#.*)?$)");
   if (std::regex_search(offending, match, comma_decimal)) {
@@ -184,7 +212,7 @@ std::string clean_toml_message(const std::string& what) {
                std::string(match[3]);
   } else if (std::regex_search(offending, match, percent)) {
     message += ". A percent? Write it as a fraction: " + std::string(match[1]) + " = " +
-               format_number(std::stod(match[2]) / 100.0);
+               format_number(parse_number(match[2]) / 100.0);
   } else if (std::regex_search(offending, match, unit_after_number)) {
     message += ". A unit after the number? Units are in the key names: " + std::string(match[1]) + " = " +
                std::string(match[2]);
@@ -198,11 +226,88 @@ std::string clean_toml_message(const std::string& what) {
 
 // ---- reading a file into a Document ----
 
+// toml11 parses arrays and inline tables by recursion, a chain of stack frames a level and slower
+// than linear in the depth: 10,000 nested '[' overflow the stack. Site and material files hold
+// no arrays or inline tables at all, so a few levels are already a mistake; deeper nesting is
+// refused before toml11 sees it.
+constexpr int deepest_nesting = 32;
+
+// The line (1-based) where brackets or braces, outside strings and comments, first nest deeper
+// than deepest_nesting; 0 when they never do. A table header [a] or [[a]] counts as 1 or 2.
+int line_of_deep_nesting(const std::string& text) {
+  enum class Inside { value, comment, basic, literal, multiline_basic, multiline_literal };
+  Inside inside = Inside::value;
+  int depth = 0;
+  int line = 1;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    const bool triple = k + 2 < text.size() && text[k + 1] == c && text[k + 2] == c;
+    if (c == '\n') ++line;
+    switch (inside) {
+      case Inside::value:
+        if (c == '#') inside = Inside::comment;
+        if (c == '"') inside = triple ? Inside::multiline_basic : Inside::basic;
+        if (c == '\'') inside = triple ? Inside::multiline_literal : Inside::literal;
+        if ((c == '"' || c == '\'') && triple) k += 2;
+        if (c == '[' || c == '{') {
+          if (++depth > deepest_nesting) return line;
+        }
+        if ((c == ']' || c == '}') && depth > 0) --depth;
+        break;
+      case Inside::comment:
+        if (c == '\n') inside = Inside::value;
+        break;
+      case Inside::basic:
+      case Inside::multiline_basic:
+        if (c == '\\') {
+          if (k + 1 < text.size() && text[k + 1] == '\n') ++line;
+          ++k;  // the escaped character cannot end the string
+        } else if (c == '"' && (inside == Inside::basic || triple)) {
+          if (triple && inside == Inside::multiline_basic) k += 2;
+          inside = Inside::value;
+        } else if (c == '\n' && inside == Inside::basic) {
+          inside = Inside::value;  // an unterminated string: toml11 reports it
+        }
+        break;
+      case Inside::literal:
+      case Inside::multiline_literal:
+        if (c == '\'' && (inside == Inside::literal || triple)) {
+          if (triple && inside == Inside::multiline_literal) k += 2;
+          inside = Inside::value;
+        } else if (c == '\n' && inside == Inside::literal) {
+          inside = Inside::value;
+        }
+        break;
+    }
+  }
+  return 0;
+}
+
+constexpr std::size_t largest_file_bytes = std::size_t{16} << 20;
+
+std::string deep_nesting_message() {
+  return "arrays or inline tables nested more than " + std::to_string(deepest_nesting) +
+         " levels deep; site and material files hold only plain keys under [tables]";
+}
+
 toml::value read_toml(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file, 0, "", "cannot be opened for reading");
+  // Read in pieces up to the limit: a path such as /proc/kcore names a "regular file" of
+  // unbounded size.
+  std::string text;
+  std::vector<char> piece(1 << 16);
+  while (in.read(piece.data(), static_cast<std::streamsize>(piece.size())) || in.gcount() > 0) {
+    text.append(piece.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > largest_file_bytes) {
+      throw ConfigError(file, 0, "", "is larger than " + std::to_string(largest_file_bytes >> 20) +
+                                         " MiB; a site or material file is a few kB of text");
+    }
+  }
+  if (const int line = line_of_deep_nesting(text); line > 0) throw ConfigError(file, line, "", deep_nesting_message());
   try {
-    return toml::parse(in, file.string());
+    std::istringstream parsed(text);
+    return toml::parse(parsed, file.string());
   } catch (const toml::exception& error) {
     throw ConfigError(file, static_cast<int>(error.location().line()), "",
                       "TOML syntax error: " + clean_toml_message(error.what()));
@@ -466,6 +571,7 @@ toml::value override_value(const std::string& text, ValueType type) {
   const bool quoted_text = text.size() >= 2 && ((text.front() == '"' && text.back() == '"') ||
                                                 (text.front() == '\'' && text.back() == '\''));
   if (type == ValueType::string && !quoted_text) return toml::value(text);
+  if (line_of_deep_nesting(text) > 0) return toml::value(text);  // stays text: see deepest_nesting
   try {
     std::istringstream in("value = " + text);
     const toml::value root = toml::parse(in, override_source.string());
@@ -607,6 +713,54 @@ MaterialConfig load_material(const fs::path& file, const std::vector<Entry>& ove
   return material;
 }
 
+// A size as a person reads it: 3 significant digits (4.24e8), "more than 1e308" for infinity.
+std::string magnitude(double value) {
+  if (!std::isfinite(value)) return "more than 1e308";
+  if (value == 0.0) return "0";
+  const double unit = std::pow(10.0, std::floor(std::log10(std::abs(value))) - 2.0);
+  return format_number(std::round(value / unit) * unit);
+}
+
+// The largest problem a site may describe. Beyond it a run would take days on a workstation (a
+// few million point-updates a second, docs/performance.md) and `runout check`, which lays out the
+// grid and seeds the points, would allocate gigabytes (about 60 bytes a grid node, 250 a point) or
+// overflow the grid's int indices (a cell size of 1e-320 m).
+constexpr double most_grid_cells = 4e6;
+constexpr double most_points = 1e6;
+
+// The grid and points the scene would have, estimated as domain::build_scene lays them out (cell
+// size rounded so that the column is a whole number of cells wide; automatic base length L_ini +
+// 2 H_ini; 5 % headroom above the column and 2 cells more), in doubles so that absurd values
+// cannot overflow anything.
+void check_problem_size(const Document& document, const SiteConfig& site, const Entry* cell) {
+  const double width = site.step.width();
+  const double cells_across = std::max(1.0, std::round(width / site.grid.cell_size));
+  const double h = width / cells_across;
+  const double base_length = site.step.domain_length > 0.0 ? site.step.domain_length : width + 2.0 * site.step.height;
+  const double grid_cells = std::ceil(base_length / h) * (std::ceil(1.05 * site.step.height / h) + 2.0);
+  const double per_cell = static_cast<double>(site.grid.points_per_cell) * site.grid.points_per_cell;
+  const double points = cells_across * std::ceil(site.step.height / h) * per_cell;
+  if (grid_cells <= most_grid_cells && points <= most_points) return;
+  const Entry* where = cell;
+  for (const char* path : {"step.domain_length_m", "step.width_m", "step.aspect_ratio", "step.height_m"}) {
+    if (!where) where = document.find(path);
+  }
+  const auto& cell_key = *schema::find_site_key("grid.cell_size_m");
+  auto count = [](double number) { return std::isfinite(number) ? "about " + magnitude(number) : magnitude(number); };
+  const std::string problem =
+      grid_cells > most_grid_cells
+          ? "gives a grid of " + count(grid_cells) + " cells (" + count(std::ceil(base_length / h)) +
+                " along the base), more than the " + format_number(most_grid_cells) + " runout takes"
+          : "gives " + count(points) + " material points in the column (" + count(cells_across) +
+                " cells across, " + std::to_string(site.grid.points_per_cell) + " x " +
+                std::to_string(site.grid.points_per_cell) + " points a cell), more than the " +
+                format_number(most_points) + " runout takes";
+  throw ConfigError(where ? where->file : document.file, where ? where->line : 0, cell_key.path,
+                    about(problem + " (cell size " + format_number(site.grid.cell_size) + " m" +
+                              (cell ? "" : ", the default") + "); choose a larger cell size",
+                          cell_key));
+}
+
 void check_step_collapse(const Document& document, SiteConfig& site) {
   const Entry* width = document.find("step.width_m");
   if (width) {
@@ -619,6 +773,18 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
                         about("gives aspect_ratio = height_m / width_m = " + format_number(site.step.aspect_ratio) +
                                   ", beyond the allowed " + schema::describe_range(aspect_key.range),
                               width_key));
+    }
+  } else {
+    // The other way round: the width the aspect ratio gives must be one step.width_m allows (an
+    // aspect ratio of 1e-320 would make the column infinitely wide).
+    const auto& width_key = *schema::find_site_key("step.width_m");
+    if (site.step.width() > width_key.range.upper->value) {
+      const Entry* aspect = document.find("step.aspect_ratio");
+      const Entry* where = aspect ? aspect : document.find("step.height_m");
+      throw ConfigError(where ? where->file : document.file, where ? where->line : 0, "step.aspect_ratio",
+                        about("gives L_ini = height_m / aspect_ratio of " + magnitude(site.step.width()) +
+                                  " m, beyond the allowed width " + schema::describe_range(width_key.range) + " m",
+                              *schema::find_site_key("step.aspect_ratio")));
     }
   }
   const auto& cell_key = *schema::find_site_key("grid.cell_size_m");
@@ -639,6 +805,7 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
   if (cell_size > site.step.height) {
     throw cell_error("must be <= the column height height_m = " + format_number(site.step.height) + " m");
   }
+  check_problem_size(document, site, cell);
   if (site.step.domain_length > 0.0 && site.step.domain_length <= column_width) {
     const Entry* domain = document.find("step.domain_length_m");
     throw ConfigError(domain->file, domain->line, domain->path,

@@ -460,6 +460,13 @@ std::string format_number(double value) {
   return text;
 }
 
+std::string excerpt(const std::string& text, std::size_t longest) {
+  if (text.size() <= longest) return text;
+  std::size_t cut = longest;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // continuation bytes
+  return text.substr(0, cut) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
 std::string describe_range(const Range& range) {
   std::string text;
   if (range.lower && range.upper) {
@@ -528,11 +535,18 @@ std::vector<std::string> closest_matches(const std::string& word, const std::vec
   // A typo is a few edits; allow about a third of the word, at least 2.
   auto tolerance = [](const std::string& text) { return std::max<int>(2, static_cast<int>(text.size()) / 3); };
   std::vector<std::pair<int, std::string>> scored;
+  // The distance is at least the difference in length: words far longer than a candidate (a key
+  // of a megabyte of garbage) are not compared, which would take time and memory in proportion to
+  // the product of the lengths.
+  auto distance_within = [](const std::string& a, const std::string& b, int limit) {
+    const auto difference = a.size() > b.size() ? a.size() - b.size() : b.size() - a.size();
+    return difference > static_cast<std::size_t>(limit) ? limit + 1 : edit_distance(a, b);
+  };
   for (const auto& candidate : candidates) {
-    int score = edit_distance(word, candidate);
+    int score = distance_within(word, candidate, tolerance(word));
     bool close = score <= tolerance(word);
     // Right key in the wrong table ([step] cell_size_m): the leaf matches closely.
-    const int leaf_score = edit_distance(word_leaf, leaf_of(candidate));
+    const int leaf_score = distance_within(word_leaf, leaf_of(candidate), tolerance(word_leaf));
     if (leaf_score <= tolerance(word_leaf) && leaf_of(candidate).size() > 2) {
       close = true;
       score = std::min(score, leaf_score + 1);

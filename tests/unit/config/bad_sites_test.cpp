@@ -2,9 +2,11 @@
 // and key, with a message that says what is wrong. The expected lines were read off the files by
 // hand (they are short and each opens with a comment saying what is wrong with it).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -55,6 +57,16 @@ const std::vector<BadSite> cases = {
     {"material_table_in_site", "material_table_in_site/site.toml", 5, "material", "unknown table [material]"},
     {"unquoted_string", "unquoted_string/site.toml", 6, "", "Text values need double quotes"},
     {"no_site_toml", "no_site_toml", 0, "", "this folder holds no site.toml"},
+    // Found while fuzzing (tests/fuzz/fuzz_sites.py; each file says how): before, each was a crash,
+    // a hang, exit status 1, or (denormal_cell_size) a nonsense grid accepted.
+    {"deeply_nested_array", "deeply_nested_array/site.toml", 7, "", "arrays or inline tables nested more than 32 levels deep"},
+    {"long_quoted_number", "long_quoted_number/site.toml", 8, "step.height_m", "expected a number (in m), got the string \"" + std::string(80, '1') + "... (100000 bytes)\"; unit m."},
+    {"long_line_syntax_error", "long_line_syntax_error/site.toml", 8, "", "TOML syntax error: invalid line format; line 8 `height_m = 1 x x"},
+    {"percent_without_digits", "percent_without_digits/site.toml", 7, "", "TOML syntax error: bad float: invalid format; line 7 `cfl = .%`"},
+    {"denormal_cell_size", "denormal_cell_size/site.toml", 7, "grid.cell_size_m", "gives a grid of more than 1e308 cells"},
+    {"grid_too_large", "grid_too_large/site.toml", 7, "grid.cell_size_m", "gives a grid of about 4.24e8 cells (about 8e6 along the base), more than the 4e6 runout takes (cell size 0.0125 m, the default)"},
+    {"too_many_points", "too_many_points/site.toml", 11, "grid.cell_size_m", "gives about 1.44e6 material points in the column (about 200 cells across, 6 x 6 points a cell), more than the 1e6 runout takes"},
+    {"denormal_aspect_ratio", "denormal_aspect_ratio/site.toml", 8, "step.aspect_ratio", "gives L_ini = height_m / aspect_ratio of more than 1e308 m, beyond the allowed width (0, 1000] m"},
 };
 
 TEST(BadSites, EachFailsWithFileLineKeyAndMessage) {
@@ -115,6 +127,75 @@ TEST(BadSites, SiteThatIsNeitherFolderNorTomlFile) {
   } catch (const ConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("no such file or folder"), std::string::npos);
   }
+}
+
+// Inputs too large to keep in tests/data/bad, written to a scratch folder; found by fuzzing
+// (tests/fuzz/fuzz_sites.py) unless said otherwise.
+class ScratchSite {
+ public:
+  explicit ScratchSite(const std::string& name)
+      : folder_(fs::temp_directory_path() / ("runout_bad_sites_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(folder_);
+    fs::create_directories(folder_);
+  }
+  ~ScratchSite() { fs::remove_all(folder_); }
+  fs::path write(const std::string& text) const {
+    std::ofstream(folder_ / "site.toml", std::ios::binary) << text;
+    return folder_;
+  }
+
+ private:
+  fs::path folder_;
+};
+
+ConfigError load_error(const fs::path& site, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_site(site, overrides);
+  } catch (const ConfigError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "loaded without error";
+  return ConfigError("", 0, "", "");
+}
+
+TEST(BadSites, NestedOverrideIsTextNotACrash) {
+  // --set step.height_m=[[[...: the override is parsed as TOML, whose parser recursed once a level
+  // (a crash at 100,000 levels); deep nesting now stays text and fails the type check.
+  const ConfigError error = load_error(RUNOUT_TEST_DATA_DIR "/good/step_minimal", {"step.height_m=" + std::string(100000, '[')});
+  EXPECT_EQ(error.file(), fs::path("<--set>"));
+  EXPECT_EQ(error.key(), "step.height_m");
+  // The 100,000 brackets are quoted as their first 80, then the length.
+  EXPECT_NE(std::string(error.what()).find("got the string \"" + std::string(80, '[') + "... (100000 bytes)\""),
+            std::string::npos)
+      << error.what();
+}
+
+TEST(BadSites, MegabyteKeyIsReportedAsUnknown) {
+  // A key of 1,000,000 characters: the "did you mean" search compared it with every key at a cost
+  // of the product of the lengths (about a minute); it cannot be close to any and is now skipped.
+  const ScratchSite scratch("long_key");
+  const std::string key(1000000, 'k');
+  const ConfigError error = load_error(scratch.write("[site]\nkind = \"step_collapse\"\n[step]\n" + key + " = 1\n"));
+  EXPECT_EQ(error.line(), 4);
+  EXPECT_EQ(error.key(), "step." + key);
+  const std::string what = error.what();
+  // The message quotes the key's first 200 bytes, then its length.
+  EXPECT_NE(what.find("key 'step." + std::string(195, 'k') + "... (1000005 bytes)': unknown key; keys of [step]: 'height_m'"),
+            std::string::npos)
+      << what.substr(0, 400);
+}
+
+TEST(BadSites, FileLargerThanSixteenMebibytes) {
+  // Not found by fuzzing: a "regular file" of unbounded size (/proc/kcore) named as a material
+  // would be read whole. 16 MiB + 1 byte of comment lines is refused before parsing.
+  const ScratchSite scratch("large_file");
+  std::string text = "[site]\nkind = \"step_collapse\"\n";
+  const std::string comment = "# " + std::string(61, 'c') + "\n";  // 64 bytes
+  while (text.size() <= (std::size_t{16} << 20)) text += comment;
+  const ConfigError error = load_error(scratch.write(text));
+  EXPECT_EQ(error.line(), 0);
+  EXPECT_EQ(error.key(), "");
+  EXPECT_NE(std::string(error.what()).find("is larger than 16 MiB"), std::string::npos) << error.what();
 }
 
 }  // namespace
