@@ -213,6 +213,7 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
     }
     if (dt > 0.0) state.normal_force = total_push / dt;
     if (!record) continue;
+    state.work += total_push * state.wall.normal_velocity;
     // Kinetic energy the wall removed from the real material: its nodal velocities before the wall
     // acted against those after.
     double removed = 0.0;

@@ -24,6 +24,7 @@ struct WallState {
   bool active = true;
   double normal_force = 0.0;     // N per metre of width the material exerted on the wall, last step
   double dissipated = 0.0;       // J per metre, kinetic energy the wall removed, cumulative
+  double work = 0.0;             // J per metre, work a moving wall did on the material, cumulative
 };
 
 class Boundaries {

@@ -1,5 +1,6 @@
 #include "core/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace runout::core {
@@ -23,6 +24,25 @@ void Grid::reset() {
   std::fill(mass.begin(), mass.end(), 0.0);
   std::fill(momentum.begin(), momentum.end(), Vec2::Zero());
   std::fill(force.begin(), force.end(), Vec2::Zero());
+}
+
+NodeBox NodeBox::united(const NodeBox& other) const {
+  if (empty()) return other;
+  if (other.empty()) return *this;
+  return {std::min(i0, other.i0), std::max(i1, other.i1), std::min(j0, other.j0), std::max(j1, other.j1)};
+}
+
+void Grid::reset(const NodeBox& box) {
+#pragma omp parallel for schedule(static) if (worth_parallel(box.size()))
+  for (int j = box.j0; j <= box.j1; ++j) {
+    const int first = geometry.node(box.i0, j);
+    const int last = geometry.node(box.i1, j);
+    for (int node = first; node <= last; ++node) {
+      mass[node] = 0.0;
+      momentum[node] = Vec2::Zero();
+      force[node] = Vec2::Zero();
+    }
+  }
 }
 
 }  // namespace runout::core

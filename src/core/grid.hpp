@@ -9,6 +9,10 @@
 
 namespace runout::core {
 
+// Loops over fewer items than this run on one thread: a parallel region costs microseconds to
+// start and far more when the cores are shared, which small scenes (and tests) would feel.
+inline bool worth_parallel(std::size_t items) { return items >= 4096; }
+
 struct GridGeometry {
   Vec2 origin = Vec2::Zero();  // lower-left corner of the domain (node (0, 0))
   double cell_size = 0.0;
@@ -31,6 +35,14 @@ struct GridGeometry {
   }
 };
 
+// A rectangle of nodes, indices inclusive (ghosts included): the nodes the material can reach.
+struct NodeBox {
+  int i0 = 0, i1 = -1, j0 = 0, j1 = -1;
+  bool empty() const { return i1 < i0 || j1 < j0; }
+  std::size_t size() const { return empty() ? 0 : static_cast<std::size_t>(i1 - i0 + 1) * (j1 - j0 + 1); }
+  NodeBox united(const NodeBox& other) const;
+};
+
 struct Grid {
   GridGeometry geometry;
   std::vector<double> mass;
@@ -40,6 +52,8 @@ struct Grid {
 
   explicit Grid(const GridGeometry& geometry_in = {});
   void reset();
+  // Zeroes mass, momentum and force on the nodes of `box` only (the others are zero already).
+  void reset(const NodeBox& box);
 };
 
 }  // namespace runout::core

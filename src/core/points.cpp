@@ -1,8 +1,11 @@
 #include "core/points.hpp"
 
+#include "core/grid.hpp"
+
 namespace runout::core {
 
 void Points::add(const Vec2& position, double area, double density, int material_id, int zone_id) {
+  id.push_back(static_cast<std::int32_t>(x.size()));
   x.push_back(position);
   x_start.push_back(position);
   v.push_back(Vec2::Zero());
@@ -14,6 +17,48 @@ void Points::add(const Vec2& position, double area, double density, int material
   eps_p.push_back(0.0);
   material.push_back(material_id);
   zone.push_back(zone_id);
+}
+
+namespace {
+
+template <class T>
+void permute_field(std::vector<T>& field, const std::vector<std::int32_t>& order, std::vector<T>& scratch) {
+  const auto n = static_cast<std::int64_t>(field.size());
+#pragma omp parallel for schedule(static) if (worth_parallel(field.size()))
+  for (std::int64_t k = 0; k < n; ++k) scratch[k] = field[order[k]];
+  field.swap(scratch);
+}
+
+}  // namespace
+
+void permute(Points& points, const std::vector<std::int32_t>& order, const PermutationScratch& scratch) {
+  permute_field(points.x, order, scratch.vec2);
+  permute_field(points.x_start, order, scratch.vec2);
+  permute_field(points.v, order, scratch.vec2);
+  permute_field(points.C, order, scratch.mat2);
+  permute_field(points.F, order, scratch.mat2);
+  permute_field(points.mass, order, scratch.real);
+  permute_field(points.volume0, order, scratch.real);
+  permute_field(points.sigma, order, scratch.sym3);
+  permute_field(points.eps_p, order, scratch.real);
+  permute_field(points.material, order, scratch.integer);
+  permute_field(points.zone, order, scratch.integer);
+  permute_field(points.id, order, scratch.integer);
+}
+
+void shrink_to_fit(Points& points) {
+  points.x.shrink_to_fit();
+  points.x_start.shrink_to_fit();
+  points.v.shrink_to_fit();
+  points.C.shrink_to_fit();
+  points.F.shrink_to_fit();
+  points.mass.shrink_to_fit();
+  points.volume0.shrink_to_fit();
+  points.sigma.shrink_to_fit();
+  points.eps_p.shrink_to_fit();
+  points.material.shrink_to_fit();
+  points.zone.shrink_to_fit();
+  points.id.shrink_to_fit();
 }
 
 }  // namespace runout::core

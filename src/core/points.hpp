@@ -21,10 +21,27 @@ struct Points {
   std::vector<double> eps_p;       // equivalent plastic strain
   std::vector<std::int32_t> material;  // index into the scene's materials
   std::vector<std::int32_t> zone;      // index into the scene's zones
+  std::vector<std::int32_t> id;        // the point's number at seeding: its name in every frame,
+                                       // although the solver reorders the arrays for locality
 
   std::size_t size() const { return x.size(); }
   double volume(std::size_t p) const { return volume0[p] * F[p].determinant(); }
   void add(const Vec2& position, double area, double density, int material_id, int zone_id);
 };
+
+// Buffers of the points' size to reorder through without allocating (borrowed from the solver's
+// workspace; they are swapped with the fields, so their contents change).
+struct PermutationScratch {
+  std::vector<Vec2>& vec2;
+  std::vector<Mat2>& mat2;
+  std::vector<Sym3>& sym3;
+  std::vector<double>& real;
+  std::vector<std::int32_t>& integer;
+};
+
+// Reorders every field: afterwards point k is the point order[k] was.
+void permute(Points& points, const std::vector<std::int32_t>& order, const PermutationScratch& scratch);
+// Frees the spare capacity left by seeding (push_back), so memory is what the points need.
+void shrink_to_fit(Points& points);
 
 }  // namespace runout::core

@@ -1,8 +1,13 @@
 #include "core/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include <omp.h>
 
 #include "core/kinematics.hpp"
 #include "geometry/seeding.hpp"
@@ -60,6 +65,8 @@ Simulation::Simulation(const domain::Scene& scene)
   usl_ = solver.scheme == config::TransferScheme::usl;
   fbar_ = solver.fbar;
   cfl_ = solver.cfl;
+  if (solver.threads > 0) omp_set_num_threads(solver.threads);
+  threads_ = omp_get_max_threads();
   for (const auto& material : scene_.materials) {
     wave_speed_ = std::max(wave_speed_, std::sqrt(p_wave_modulus(material.model) / material.density));
   }
@@ -116,12 +123,16 @@ double Simulation::mass_floor() const {
 }
 
 void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_of_balance) {
-  const std::size_t n = grid_.mass.size();
   const double floor = mass_floor();
+  const NodeBox& box = work_.bins.reach;
+  const auto& geometry = grid_.geometry;
   std::vector<Vec2>& v = grid_.velocity;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double m = grid_.mass[i];
-    v[i] = m > floor ? Vec2((grid_.momentum[i] + dt * grid_.force[i]) / m) : Vec2::Zero();
+#pragma omp parallel for schedule(static) if (worth_parallel(box.size()))
+  for (int j = box.j0; j <= box.j1; ++j) {
+    for (int node = geometry.node(box.i0, j); node <= geometry.node(box.i1, j); ++node) {
+      const double m = grid_.mass[node];
+      v[node] = m > floor ? Vec2((grid_.momentum[node] + dt * grid_.force[node]) / m) : Vec2::Zero();
+    }
   }
   boundaries_.apply_wall_velocities(grid_, dt, recording_);
   if (!relaxing) return;
@@ -130,134 +141,329 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
   const double alpha = scene_.config.initial.damping;
   double unbalanced = 0.0;
   double weight = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double m = grid_.mass[i];
-    if (m <= floor) continue;
-    const Vec2 v_old = grid_.momentum[i] / m;
-    const Vec2 force = m * (v[i] - v_old) / dt;
-    unbalanced += force.norm();
-    weight += m * gravity_.norm();
-    Vec2 damped = force;
-    for (int c = 0; c < 2; ++c) {
-      if (v_old[c] != 0.0) damped[c] -= alpha * std::abs(force[c]) * (v_old[c] > 0.0 ? 1.0 : -1.0);
+  for (int j = box.j0; j <= box.j1; ++j) {
+    for (int node = geometry.node(box.i0, j); node <= geometry.node(box.i1, j); ++node) {
+      const double m = grid_.mass[node];
+      if (m <= floor) continue;
+      const Vec2 v_old = grid_.momentum[node] / m;
+      const Vec2 force = m * (v[node] - v_old) / dt;
+      unbalanced += force.norm();
+      weight += m * gravity_.norm();
+      Vec2 damped = force;
+      for (int c = 0; c < 2; ++c) {
+        if (v_old[c] != 0.0) damped[c] -= alpha * std::abs(force[c]) * (v_old[c] > 0.0 ? 1.0 : -1.0);
+      }
+      v[node] = v_old + dt * damped / m;
     }
-    v[i] = v_old + dt * damped / m;
   }
   boundaries_.impose_wall_motion(grid_);
   if (out_of_balance) *out_of_balance = weight > 0.0 ? unbalanced / weight : 0.0;
 }
 
-// The objective stress update of C2009 eqs. 6-9 at every point, with F-bar.
-void Simulation::update_stress(double dt) {
-  auto& L = work_.velocity_gradient;
+namespace {
+
+// Adds term(p) over all points in parallel, deterministically: partial sums over fixed blocks of
+// points (transfer.hpp, reduction_block), then the blocks in order.
+template <class Term>
+double deterministic_sum(std::size_t n, std::vector<double>& block_sum, Term&& term) {
+  const auto n_blocks = static_cast<std::int64_t>((n + reduction_block - 1) / reduction_block);
+#pragma omp parallel for schedule(static) if (worth_parallel(n))
+  for (std::int64_t b = 0; b < n_blocks; ++b) {
+    double sum = 0.0;
+    const std::size_t end = std::min(n, static_cast<std::size_t>(b + 1) * reduction_block);
+    for (std::size_t p = static_cast<std::size_t>(b) * reduction_block; p < end; ++p) sum += term(p);
+    block_sum[b] = sum;
+  }
+  double total = 0.0;
+  for (std::int64_t b = 0; b < n_blocks; ++b) total += block_sum[b];
+  return total;
+}
+
+}  // namespace
+
+// The objective stress update of C2009 eqs. 6-9 at every point, with F-bar, into the workspace;
+// on the way, the sums over the new state that the energy guard needs.
+Simulation::StepSums Simulation::update_stress(double dt) {
+  const auto& L = work_.velocity_gradient;
   const auto& geometry = grid_.geometry;
-  const auto cell_index = [&](const Vec2& x) {
-    const int cell = geometry.cell_of(x);
-    return std::clamp(cell, 0, geometry.n_cells() - 1);
-  };
+  const auto cell_index = [&](const Vec2& x) { return std::clamp(geometry.cell_of(x), 0, geometry.n_cells() - 1); };
   if (fbar_) {
-    std::fill(work_.cell_volume.begin(), work_.cell_volume.end(), 0.0);
-    std::fill(work_.cell_volume_change.begin(), work_.cell_volume_change.end(), 0.0);
-    for (std::size_t p = 0; p < points_.size(); ++p) {
-      const Mat2 dF = Mat2::Identity() + dt * L[p];
-      const int cell = cell_index(points_.x[p]);
-      const double volume = points_.volume(p);
-      work_.cell_volume[cell] += volume;
-      work_.cell_volume_change[cell] += volume * dF.determinant();
+    // Each strip owns its cells, so the strips sum in parallel, each in point order.
+    const PointBins& bins = work_.bins;
+#pragma omp parallel for schedule(dynamic, 1) if (worth_parallel(points_.size()))
+    for (int s = 0; s < bins.n_strips; ++s) {
+      for (std::int32_t k = bins.begin[s]; k < bins.begin[s + 1]; ++k) {
+        const std::int32_t p = bins.points[k];
+        const int cell = cell_index(points_.x[p]);
+        work_.cell_volume[cell] = 0.0;
+        work_.cell_volume_change[cell] = 0.0;
+      }
+      for (std::int32_t k = bins.begin[s]; k < bins.begin[s + 1]; ++k) {
+        const std::int32_t p = bins.points[k];
+        const Mat2 dF = Mat2::Identity() + dt * L[p];
+        const int cell = cell_index(points_.x[p]);
+        const double volume = points_.volume(p);
+        work_.cell_volume[cell] += volume;
+        work_.cell_volume_change[cell] += volume * dF.determinant();
+      }
     }
   }
-  double work = 0.0;
-  for (std::size_t p = 0; p < points_.size(); ++p) {
+  std::atomic<std::int64_t> inverted{-1};
+  StepSums sums;
+  sums.internal_work = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
     Mat2 dF = Mat2::Identity() + dt * L[p];
     if (fbar_) {
       const int cell = cell_index(points_.x[p]);
       dF = fbar(dF, work_.cell_volume_change[cell] / work_.cell_volume[cell]);
     }
     if (!(dF.determinant() > 0.0)) {
-      throw SimulationError("the deformation of " + describe_point(points_, p, scene_.materials) +
-                            " inverted in one step at t = " + std::to_string(time_) +
-                            " s: the time step is too large for the velocities (lower solver.cfl)");
+      inverted = static_cast<std::int64_t>(p);
+      work_.F_next[p] = points_.F[p];
+      work_.sigma_next[p] = points_.sigma[p];
+      work_.eps_p_next[p] = points_.eps_p[p];
+      return 0.0;
     }
     const ObjectiveIncrement increment = objective_increment(dF);
     const MaterialState rotated{rotate(points_.sigma[p], increment.rotation), points_.eps_p[p]};
     const auto& model = scene_.materials[active_material(p)].model;
     const MaterialState updated = update(model, rotated, increment.d_eps);
-    points_.F[p] = dF * points_.F[p];
-    work += points_.volume(p) * 0.5 * contract(rotated.sigma + updated.sigma, increment.d_eps);
-    points_.sigma[p] = updated.sigma;
-    points_.eps_p[p] = updated.eps_p;
+    work_.F_next[p] = dF * points_.F[p];
+    work_.sigma_next[p] = updated.sigma;
+    work_.eps_p_next[p] = updated.eps_p;
+    const double volume = points_.volume0[p] * work_.F_next[p].determinant();
+    return volume * 0.5 * contract(rotated.sigma + updated.sigma, increment.d_eps);
+  });
+  if (inverted >= 0) {
+    throw SimulationError("the deformation of " + describe_point(points_, inverted, scene_.materials) +
+                          " inverted in one step at t = " + std::to_string(time_) +
+                          " s: the time step is too large for the velocities (lower solver.cfl)");
   }
-  if (recording_) internal_work_ += work;
+  if (!recording_) return sums;
+  sums.kinetic = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
+    return 0.5 * points_.mass[p] * work_.v_next[p].squaredNorm();
+  });
+  sums.potential = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
+    return potential_of(work_.x_next[p], points_.mass[p]);
+  }) - potential_at_release_;
+  return sums;
 }
 
-void Simulation::check_points() const {
+// The guards (docs/theory.md, "Guards"): the new state is checked before it replaces the old
+// one, so a failed step leaves the last good state in place.
+void Simulation::check_new_state(double dt, const StepSums& sums) const {
   const auto& geometry = grid_.geometry;
-  for (std::size_t p = 0; p < points_.size(); ++p) {
+  const auto n = static_cast<std::int64_t>(points_.size());
+  std::int64_t non_finite = n, outside = n;
+#pragma omp parallel for schedule(static) reduction(min : non_finite, outside) if (worth_parallel(points_.size()))
+  for (std::int64_t p = 0; p < n; ++p) {
     const Vec2& x = work_.x_next[p];
-    if (!std::isfinite(x.x()) || !std::isfinite(x.y())) {
-      throw SimulationError("non-finite position of " + describe_point(points_, p, scene_.materials) +
-                            " at t = " + std::to_string(time_) + " s");
-    }
-    if (!geometry.inside(x)) {
-      std::ostringstream text;
-      text << describe_point(points_, p, scene_.materials) << " would leave the grid at t = " << time_
-           << " s (moving to x = " << x.x() << ", z = " << x.y()
-           << "): enlarge the domain (step.domain_length_m) or check the walls";
-      throw SimulationError(text.str());
-    }
+    const Sym3& s = work_.sigma_next[p];
+    const bool finite = std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(work_.v_next[p].x()) &&
+                        std::isfinite(work_.v_next[p].y()) && std::isfinite(s.xx) && std::isfinite(s.zz) &&
+                        std::isfinite(s.xz) && std::isfinite(s.yy) && std::isfinite(work_.eps_p_next[p]);
+    if (!finite) non_finite = std::min(non_finite, p);
+    else if (!geometry.inside(x)) outside = std::min(outside, p);
   }
+  if (non_finite < n) {
+    throw SimulationError("a non-finite value (NaN or infinity) in the new state of " +
+                          describe_point(points_, non_finite, scene_.materials) + " at t = " + std::to_string(time_) +
+                          " s: the step is unstable; lower solver.cfl (or remove solver.debug_time_step_s)");
+  }
+  if (outside < n) {
+    const Vec2& x = work_.x_next[outside];
+    std::ostringstream text;
+    text << describe_point(points_, outside, scene_.materials) << " would leave the grid at t = " << time_
+         << " s (moving to x = " << x.x() << ", z = " << x.y()
+         << "): enlarge the domain (step.domain_length_m) or check the walls";
+    throw SimulationError(text.str());
+  }
+  if (!recording_) return;
+  const auto& solver = scene_.config.solver;
+  if (solver.debug_time_step <= 0.0 && dt < solver.time_step_floor * time_step_at_release_) {
+    std::ostringstream text;
+    text << "the time step fell to " << dt << " s at t = " << time_ << " s, below " << solver.time_step_floor
+         << " of its value at release (" << time_step_at_release_ << " s): speeds of " << max_speed_
+         << " m/s against a wave speed of " << wave_speed_ << " m/s; the run is unstable (lower solver.cfl)";
+    throw SimulationError(text.str());
+  }
+  // Energy created: the material's energy (kinetic + potential + elastic + plastically dissipated,
+  // whose last two add up to the elastic energy at release plus the internal work) above its
+  // value at release plus the work of the moving walls. Gravity is in the potential.
+  // The kinetic energy the walls remove is left out: a wall is an external body that takes energy
+  // (never gives it, unless it moves), and the explicit step's contact account overstates that
+  // loss for material at rest on a wall by 0.5 (dt f)^2 / m a step (docs/theory.md, "Guards").
+  double wall_work = 0.0;
+  for (const auto& wall : boundaries_.walls()) wall_work += wall.work;
+  const double material_energy = sums.kinetic + sums.potential + internal_work_ + sums.internal_work;
+  const double created = material_energy - kinetic_at_release_ - wall_work;
+  if (created > solver.energy_rise_limit * energy_scale_) {
+    std::size_t fastest = 0;
+    for (std::size_t p = 1; p < points_.size(); ++p) {
+      if (work_.v_next[p].squaredNorm() > work_.v_next[fastest].squaredNorm()) fastest = p;
+    }
+    std::ostringstream text;
+    text << "energy is being created at t = " << time_ << " s: the total energy rose " << created
+         << " J/m above its value at release plus the external work, more than " << solver.energy_rise_limit
+         << " of the energy at release (" << energy_scale_ << " J/m); the fastest is "
+         << describe_point(points_, fastest, scene_.materials) << " at " << work_.v_next[fastest].norm()
+         << " m/s. The step is unstable: lower solver.cfl (or remove solver.debug_time_step_s)";
+    throw SimulationError(text.str());
+  }
+}
+
+void Simulation::commit_new_state() {
+  std::swap(points_.x, work_.x_next);
+  std::swap(points_.v, work_.v_next);
+  std::swap(points_.C, work_.C_next);
+  std::swap(points_.F, work_.F_next);
+  std::swap(points_.sigma, work_.sigma_next);
+  std::swap(points_.eps_p, work_.eps_p_next);
 }
 
 double Simulation::step() {
   if (!recording_) throw std::logic_error("Simulation::step() before form_initial_state()");
   boundaries_.update_active(time_);
-  const double dt = advance(false, nullptr);
+  const double dt = advance(false, nullptr, n_steps_);
   time_ += dt;
   ++n_steps_;
   return dt;
 }
 
-// One explicit step (docs/theory.md, "One explicit step"); relaxation adds local damping and
-// always uses USL, its state being quasi-static.
-double Simulation::advance(bool relaxing, double* out_of_balance) {
-  const double dt = time_step_estimate();
-  kernels_.points_to_grid(points_, gravity_, apic_, grid_);
+// Reorders the point arrays by strip, then cell row, then column, so that the points of a cell
+// and its neighbours lie together in memory (a counting sort on that cell order, stable).
+void Simulation::reorder_points() {
+  const auto& geometry = grid_.geometry;
+  const int width = PointBins::strip_width;
+  PointBins& bins = work_.bins;
+  std::vector<std::int32_t>& key = bins.strip_of;
+  std::vector<std::int32_t>& count = work_.cell_count;
+  std::fill(count.begin(), count.end(), 0);
+  const double inv_h = 1.0 / geometry.cell_size;
+  const auto n = static_cast<std::int32_t>(points_.size());
+  for (std::int32_t p = 0; p < n; ++p) {
+    const Vec2 local = (points_.x[p] - geometry.origin) * inv_h;
+    const int column = std::clamp(static_cast<int>(std::floor(local.x())), 0, geometry.n_cells_x - 1);
+    const int row = std::clamp(static_cast<int>(std::floor(local.y())), 0, geometry.n_cells_z - 1);
+    const int strip = column / width;
+    key[p] = (strip * geometry.n_cells_z + row) * width + column % width;
+    ++count[key[p] + 1];
+  }
+  for (std::size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
+  std::vector<std::int32_t>& order = bins.points;
+  for (std::int32_t p = 0; p < n; ++p) order[count[key[p]]++] = p;
+  permute(points_, order, {work_.x_next, work_.C_next, work_.sigma_next, work_.eps_p_next, key});
+}
+
+void Simulation::bin_points(long step_index) {
+  if (step_index % reorder_interval == 0) reorder_points();
+  work_.bins.build(points_.x, grid_.geometry);
+}
+
+void Simulation::transfer_to_grid() {
+  grid_.reset(reset_box_.united(work_.bins.reach));
+  reset_box_ = work_.bins.reach;
+  kernels_.points_to_grid(points_, work_.bins, gravity_, apic_, grid_);
+}
+
+void Simulation::update_grid(double dt, bool relaxing, double* out_of_balance) {
+  const auto& geometry = grid_.geometry;
   double grid_mass = 0.0;
-  for (double m : grid_.mass) grid_mass += m;
+  for (int j = reset_box_.j0; j <= reset_box_.j1; ++j) {
+    for (int node = geometry.node(reset_box_.i0, j); node <= geometry.node(reset_box_.i1, j); ++node) {
+      grid_mass += grid_.mass[node];
+    }
+  }
   grid_mass_error_ = std::abs(grid_mass - total_mass_) / total_mass_;
   boundaries_.fold(grid_, dt);
   compute_grid_velocities(dt, relaxing, out_of_balance);
+}
 
+TransferResult Simulation::transfer_to_points(double dt, bool relaxing) {
   const bool usl = usl_ || relaxing;
   const TransferResult transfer = kernels_.grid_to_points(grid_, dt, apic_, usl, points_, work_);
   if (!usl) {
     // MUSL: the strain rate comes from the grid velocities of the updated point momenta.
-    kernels_.momentum_to_grid(points_, apic_, grid_);
+    kernels_.momentum_to_grid(points_, work_, apic_, grid_);
     boundaries_.fold_momentum(grid_);
     const double floor = mass_floor();
-    for (std::size_t i = 0; i < grid_.mass.size(); ++i) {
-      grid_.velocity[i] = grid_.mass[i] > floor ? Vec2(grid_.momentum[i] / grid_.mass[i]) : Vec2::Zero();
+    const auto& geometry = grid_.geometry;
+#pragma omp parallel for schedule(static) if (worth_parallel(reset_box_.size()))
+    for (int j = reset_box_.j0; j <= reset_box_.j1; ++j) {
+      for (int node = geometry.node(reset_box_.i0, j); node <= geometry.node(reset_box_.i1, j); ++node) {
+        grid_.velocity[node] = grid_.mass[node] > floor ? Vec2(grid_.momentum[node] / grid_.mass[node]) : Vec2::Zero();
+      }
     }
     kernels_.velocity_gradient(grid_, points_, work_);
   }
-  update_stress(dt);
-  check_points();
-  std::swap(points_.x, work_.x_next);
+  return transfer;
+}
+
+void Simulation::check_and_commit(double dt, const StepSums& sums, const TransferResult& transfer) {
+  check_new_state(dt, sums);
+  commit_new_state();
+  if (recording_) internal_work_ += sums.internal_work;
   max_speed_ = transfer.max_speed;
-  if (!std::isfinite(max_speed_)) {
-    throw SimulationError("non-finite velocity at t = " + std::to_string(time_) + " s");
-  }
+}
+
+// One explicit step (docs/theory.md, "One explicit step"); relaxation adds local damping and
+// always uses USL, its state being quasi-static.
+double Simulation::advance(bool relaxing, double* out_of_balance, long step_index) {
+  using Clock = std::chrono::steady_clock;
+  auto lap_start = Clock::now();
+  const auto lap = [&](double PhaseTimes::*phase) {
+    const auto now = Clock::now();
+    phase_times_.*phase += std::chrono::duration<double>(now - lap_start).count();
+    lap_start = now;
+  };
+  const double dt = time_step_estimate();
+  bin_points(step_index);
+  lap(&PhaseTimes::bins);
+  transfer_to_grid();
+  lap(&PhaseTimes::to_grid);
+  update_grid(dt, relaxing, out_of_balance);
+  lap(&PhaseTimes::grid);
+  const TransferResult transfer = transfer_to_points(dt, relaxing);
+  lap(&PhaseTimes::to_points);
+  const StepSums sums = update_stress(dt);
+  lap(&PhaseTimes::stress);
+  check_and_commit(dt, sums, transfer);
+  lap(&PhaseTimes::checks);
   return dt;
 }
 
-RelaxationReport Simulation::form_initial_state() {
+void Simulation::prepare_points() {
+  shrink_to_fit(points_);
   total_mass_ = 0.0;
   initial_volume_ = 0.0;
   for (std::size_t p = 0; p < points_.size(); ++p) {
     total_mass_ += points_.mass[p];
     initial_volume_ += points_.volume0[p];
   }
-  work_.resize(points_.size(), grid_.geometry.n_cells());
+  work_.resize(points_.size(), grid_.geometry);
+  reset_box_ = NodeBox{};
+  grid_.reset();
+}
+
+// The references of the guards: the time step at release (no motion yet) and the total energy
+// then, with the potential counted from the lowest corner of the grid (a datum the scene fixes).
+void Simulation::set_release_references() {
+  time_step_at_release_ = cfl_ * grid_.geometry.cell_size / wave_speed_;
+  const auto& geometry = grid_.geometry;
+  const Vec2 extent = geometry.cell_size * Vec2(geometry.n_cells_x, geometry.n_cells_z);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Vec2& corner : {geometry.origin, Vec2(geometry.origin + Vec2(extent.x(), 0.0)),
+                             Vec2(geometry.origin + Vec2(0.0, extent.y())), Vec2(geometry.origin + extent)}) {
+    lowest = std::min(lowest, -gravity_.dot(corner));
+  }
+  double potential_above_datum = 0.0;
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    potential_above_datum += potential_of(points_.x_start[p], points_.mass[p]) - points_.mass[p] * lowest;
+  }
+  energy_scale_ = potential_above_datum + elastic_at_release_ + kinetic_at_release_;
+}
+
+RelaxationReport Simulation::form_initial_state() {
+  prepare_points();
   assign_initial_stress();
   const auto& initial = scene_.config.initial;
   // With the gravity method, gravity is applied in increments over the first quarter of the
@@ -277,7 +483,7 @@ RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_ste
   const Vec2 full_gravity = gravity_;
   for (report.n_steps = 0; report.n_steps < max_steps; ++report.n_steps) {
     if (ramp_steps > 0) gravity_ = full_gravity * std::min(1.0, (report.n_steps + 1.0) / ramp_steps);
-    advance(true, &report.out_of_balance);
+    advance(true, &report.out_of_balance, report.n_steps);
     const bool loaded = report.n_steps + 1 >= ramp_steps;
     if (loaded && report.out_of_balance < tolerance) {
       report.converged = true;
@@ -301,13 +507,14 @@ void Simulation::mark_release() {
   time_ = 0.0;
   n_steps_ = 0;
   internal_work_ = 0.0;
-  for (auto& wall : boundaries_.walls()) wall.dissipated = 0.0;
+  for (auto& wall : boundaries_.walls()) wall.dissipated = wall.work = 0.0;
   boundaries_.update_active(time_);
   potential_at_release_ = 0.0;
   const Energies start = energies();
   potential_at_release_ = start.potential;
   elastic_at_release_ = start.elastic;
   kinetic_at_release_ = 0.0;
+  set_release_references();
 }
 
 SimulationState Simulation::state() const {
@@ -334,13 +541,7 @@ void Simulation::restore(const SimulationState& state) {
   }
   points_ = state.points;
   boundaries_.walls() = state.walls;
-  total_mass_ = 0.0;
-  initial_volume_ = 0.0;
-  for (std::size_t p = 0; p < points_.size(); ++p) {
-    total_mass_ += points_.mass[p];
-    initial_volume_ += points_.volume0[p];
-  }
-  work_.resize(points_.size(), grid_.geometry.n_cells());
+  prepare_points();
   time_ = state.time;
   n_steps_ = state.n_steps;
   max_speed_ = state.max_speed;
@@ -350,6 +551,7 @@ void Simulation::restore(const SimulationState& state) {
   elastic_at_release_ = state.elastic_at_release;
   kinetic_at_release_ = state.kinetic_at_release;
   recording_ = true;
+  set_release_references();
 }
 
 domain::Wall& Simulation::wall(const std::string& name) {

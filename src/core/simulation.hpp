@@ -49,6 +49,17 @@ struct SimulationState {
   std::vector<WallState> walls;
 };
 
+// Wall time spent in each phase of the explicit step, cumulative, s (docs/performance.md).
+struct PhaseTimes {
+  double bins = 0.0;        // grouping the points by strip, reordering them by cell
+  double to_grid = 0.0;     // points-to-grid (MUSL: both transfers)
+  double grid = 0.0;        // nodal velocities, walls, contact, damping
+  double to_points = 0.0;   // grid-to-points
+  double stress = 0.0;      // F-bar, objective update, constitutive return, energy sums
+  double checks = 0.0;      // guards and committing the new state
+  double total() const { return bins + to_grid + grid + to_points + stress + checks; }
+};
+
 struct RelaxationReport {
   int n_steps = 0;
   double out_of_balance = 0.0;    // sum |unbalanced nodal force| / sum |nodal weight|
@@ -68,6 +79,9 @@ class Simulation {
   // One explicit step; returns the time step used.
   double step();
 
+  // Every step_interval-th step reorders the point arrays by cell, for memory locality.
+  static constexpr int reorder_interval = 32;
+
   double time() const { return time_; }
   long n_steps() const { return n_steps_; }
   double max_speed() const { return max_speed_; }
@@ -75,6 +89,9 @@ class Simulation {
   // |sum of nodal masses - sum of point masses| / point mass, at the last points-to-grid transfer.
   double grid_mass_error() const { return grid_mass_error_; }
   Energies energies() const;
+  const PhaseTimes& phase_times() const { return phase_times_; }
+  // Threads the parallel loops use (solver.threads, else OpenMP's default).
+  int threads() const { return threads_; }
 
   const Points& points() const { return points_; }
   const Grid& grid() const { return grid_; }
@@ -96,15 +113,34 @@ class Simulation {
   // speed along the inward normal (negative: away from the material). Throws for an unknown name.
   domain::Wall& wall(const std::string& name);
 
+  // The phases of one explicit step, in the order step() runs them; public for the benchmarks
+  // (tests/benchmark), which time each alone. They do not move the clock.
+  // Sums over the new state for the energy guard (J per metre).
+  struct StepSums {
+    double internal_work = 0.0;
+    double kinetic = 0.0;
+    double potential = 0.0;   // relative to the release state's datum (as Energies)
+  };
+  void bin_points(long step_index);                  // reorder by cell now and then; strips
+  void transfer_to_grid();                           // reset the reached nodes; points-to-grid
+  void update_grid(double dt, bool relaxing, double* out_of_balance);  // walls, velocities
+  TransferResult transfer_to_points(double dt, bool relaxing);         // and MUSL's second pass
+  StepSums update_stress(double dt);                 // F-bar, objective update, return mapping
+  void check_and_commit(double dt, const StepSums& sums, const TransferResult& transfer);
+
  private:
   void seed_zones();
+  void prepare_points();
+  void set_release_references();
   void assign_initial_stress();
-  double advance(bool relaxing, double* out_of_balance);
+  double advance(bool relaxing, double* out_of_balance, long step_index);
+  void reorder_points();
   double mass_floor() const;
   void compute_grid_velocities(double dt, bool relaxing, double* out_of_balance);
-  void update_stress(double dt);
-  void check_points() const;
+  void check_new_state(double dt, const StepSums& sums) const;
+  void commit_new_state();
   void mark_release();
+  double potential_of(const Vec2& x, double mass) const { return -mass * gravity_.dot(x); }
 
   domain::Scene scene_;
   Grid grid_;
@@ -128,7 +164,12 @@ class Simulation {
   double potential_at_release_ = 0.0;
   double elastic_at_release_ = 0.0;
   double kinetic_at_release_ = 0.0;
+  double energy_scale_ = 0.0;    // total energy at release with potential above the grid's base
+  double time_step_at_release_ = 0.0;
   bool recording_ = false;       // after release: energies and wall forces are accounted
+  NodeBox reset_box_;            // the nodes the last step wrote (the next reset clears them)
+  PhaseTimes phase_times_;
+  int threads_ = 1;
 };
 
 }  // namespace runout::core

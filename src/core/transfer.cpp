@@ -1,16 +1,60 @@
 #include "core/transfer.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/shape.hpp"
 
 namespace runout::core {
 
-void Workspace::resize(std::size_t n_points, int n_cells) {
+void PointBins::resize(std::size_t n_points, const GridGeometry& grid) {
+  n_strips = (grid.n_cells_x + strip_width - 1) / strip_width;
+  begin.assign(static_cast<std::size_t>(n_strips) + 1, 0);
+  points.assign(n_points, 0);
+  strip_of.assign(n_points, 0);
+  cursor.assign(static_cast<std::size_t>(n_strips), 0);
+}
+
+// A counting sort by strip (stable, so each strip lists its points in increasing index).
+void PointBins::build(const std::vector<Vec2>& x, const GridGeometry& grid) {
+  const double inv_h = 1.0 / grid.cell_size;
+  const auto n = static_cast<std::int32_t>(x.size());
+  std::fill(begin.begin(), begin.end(), 0);
+  int column_min = grid.n_cells_x, column_max = -1, row_min = grid.n_cells_z, row_max = -1;
+  for (std::int32_t p = 0; p < n; ++p) {
+    const int column = static_cast<int>(std::floor((x[p].x() - grid.origin.x()) * inv_h));
+    const int row = static_cast<int>(std::floor((x[p].y() - grid.origin.y()) * inv_h));
+    column_min = std::min(column_min, column);
+    column_max = std::max(column_max, column);
+    row_min = std::min(row_min, row);
+    row_max = std::max(row_max, row);
+    const int strip = std::clamp(column / strip_width, 0, n_strips - 1);
+    strip_of[p] = strip;
+    ++begin[strip + 1];
+  }
+  // A point in cell column c touches node lines c - 1 .. c + 2 (quadratic B-splines; linear:
+  // c .. c + 1); a wall's image reaches one line further.
+  const int g = GridGeometry::ghost;
+  reach = {std::max(-g, column_min - 2), std::min(grid.n_cells_x + g, column_max + 3), std::max(-g, row_min - 2),
+           std::min(grid.n_cells_z + g, row_max + 3)};
+  for (int s = 0; s < n_strips; ++s) begin[s + 1] += begin[s];
+  std::copy(begin.begin(), begin.end() - 1, cursor.begin());
+  for (std::int32_t p = 0; p < n; ++p) points[cursor[strip_of[p]]++] = p;
+}
+
+void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
   velocity_gradient.assign(n_points, Mat2::Zero());
   x_next.assign(n_points, Vec2::Zero());
-  cell_volume.assign(static_cast<std::size_t>(n_cells), 0.0);
-  cell_volume_change.assign(static_cast<std::size_t>(n_cells), 0.0);
+  cell_volume.assign(static_cast<std::size_t>(grid.n_cells()), 0.0);
+  cell_volume_change.assign(static_cast<std::size_t>(grid.n_cells()), 0.0);
+  v_next.assign(n_points, Vec2::Zero());
+  C_next.assign(n_points, Mat2::Zero());
+  F_next.assign(n_points, Mat2::Identity());
+  sigma_next.assign(n_points, Sym3{});
+  eps_p_next.assign(n_points, 0.0);
+  cell_count.assign(static_cast<std::size_t>(grid.n_cells()) + PointBins::strip_width * grid.n_cells_z + 1, 0);
+  block_sum.assign((n_points + reduction_block - 1) / reduction_block + 1, 0.0);
+  bins.resize(n_points, grid);
 }
 
 namespace {
@@ -30,44 +74,55 @@ inline void for_stencil(const GridGeometry& grid, const Vec2& x, Visit&& visit) 
   }
 }
 
+// Runs scatter(p) for every point, strips of one colour at a time (see transfer.hpp).
+template <class Scatter>
+void for_points_by_strip_colour(const PointBins& bins, Scatter&& scatter) {
+  for (int colour = 0; colour < 2; ++colour) {
+#pragma omp parallel for schedule(dynamic, 1) if (worth_parallel(bins.points.size()))
+    for (int s = colour; s < bins.n_strips; s += 2) {
+      for (std::int32_t k = bins.begin[s]; k < bins.begin[s + 1]; ++k) scatter(bins.points[k]);
+    }
+  }
+}
+
 template <class Shape>
-void points_to_grid(const Points& points, const Vec2& gravity, bool apic, Grid& grid) {
-  grid.reset();
+void points_to_grid(const Points& points, const PointBins& bins, const Vec2& gravity, bool apic, Grid& grid) {
   const auto& geometry = grid.geometry;
-  for (std::size_t p = 0; p < points.size(); ++p) {
+  for_points_by_strip_colour(bins, [&](std::int32_t p) {
     const double m = points.mass[p];
     const double volume = points.volume(p);
     const Mat2 stress = points.sigma[p].in_plane();
     const Vec2& v = points.v[p];
     const Mat2& C = points.C[p];
+    const Vec2 weight = m * gravity;
     for_stencil<Shape>(geometry, points.x[p], [&](int node, double w, const Vec2& grad, const Vec2& dx) {
       grid.mass[node] += w * m;
       grid.momentum[node] += w * m * (apic ? Vec2(v + C * dx) : v);
-      grid.force[node] += w * m * gravity - volume * (stress * grad);
+      grid.force[node] += w * weight - volume * (stress * grad);
     });
-  }
+  });
 }
 
 template <class Shape>
-void momentum_to_grid(const Points& points, bool apic, Grid& grid) {
-  std::fill(grid.momentum.begin(), grid.momentum.end(), Vec2::Zero());
-  for (std::size_t p = 0; p < points.size(); ++p) {
+void momentum_to_grid(const Points& points, const Workspace& work, bool apic, Grid& grid) {
+  for_points_by_strip_colour(work.bins, [&](std::int32_t p) {
     const double m = points.mass[p];
-    const Vec2& v = points.v[p];
-    const Mat2& C = points.C[p];
+    const Vec2& v = work.v_next[p];
+    const Mat2& C = work.C_next[p];
     for_stencil<Shape>(grid.geometry, points.x[p], [&](int node, double w, const Vec2&, const Vec2& dx) {
       grid.momentum[node] += w * m * (apic ? Vec2(v + C * dx) : v);
     });
-  }
+  });
 }
 
 template <class Shape>
-TransferResult grid_to_points(const Grid& grid, double dt, bool apic, bool with_gradient, Points& points,
+TransferResult grid_to_points(const Grid& grid, double dt, bool apic, bool with_gradient, const Points& points,
                               Workspace& work) {
-  TransferResult result;
-  double max_speed_squared = 0.0;
   const double inertia_inverse = Shape::inertia_inverse(grid.geometry.cell_size);
-  for (std::size_t p = 0; p < points.size(); ++p) {
+  const auto n = static_cast<std::int64_t>(points.size());
+  double max_speed_squared = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_speed_squared) if (worth_parallel(points.size()))
+  for (std::int64_t p = 0; p < n; ++p) {
     Vec2 v = Vec2::Zero();
     Mat2 B = Mat2::Zero();   // sum w v_i (x_i - x_p)^T
     Mat2 L = Mat2::Zero();   // sum v_i grad(w)^T
@@ -77,21 +132,20 @@ TransferResult grid_to_points(const Grid& grid, double dt, bool apic, bool with_
       L += vi * grad.transpose();
       if constexpr (!Shape::is_linear) B += w * vi * dx.transpose();
     });
-    points.v[p] = v;
-    if (apic) {
-      points.C[p] = Shape::is_linear ? L : Mat2(inertia_inverse * B);
-    }
+    work.v_next[p] = v;
+    work.C_next[p] = apic ? (Shape::is_linear ? L : Mat2(inertia_inverse * B)) : Mat2::Zero();
     if (with_gradient) work.velocity_gradient[p] = L;
     work.x_next[p] = points.x[p] + dt * v;
     max_speed_squared = std::max(max_speed_squared, v.squaredNorm());
   }
-  result.max_speed = std::sqrt(max_speed_squared);
-  return result;
+  return {std::sqrt(max_speed_squared)};
 }
 
 template <class Shape>
 void velocity_gradient(const Grid& grid, const Points& points, Workspace& work) {
-  for (std::size_t p = 0; p < points.size(); ++p) {
+  const auto n = static_cast<std::int64_t>(points.size());
+#pragma omp parallel for schedule(static) if (worth_parallel(points.size()))
+  for (std::int64_t p = 0; p < n; ++p) {
     Mat2 L = Mat2::Zero();
     for_stencil<Shape>(grid.geometry, points.x[p], [&](int node, double, const Vec2& grad, const Vec2&) {
       L += grid.velocity[node] * grad.transpose();

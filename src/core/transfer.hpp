@@ -1,5 +1,14 @@
 #pragma once
-// Point-grid transfers of one explicit step, for a shape function chosen once at set-up.
+// Point-grid transfers of one explicit step, for a shape function chosen once at set-up, run in
+// parallel (OpenMP) and deterministic: results do not depend on the number of threads
+// (docs/performance.md, "Parallel step").
+//
+// Points are grouped into vertical strips of `strip_width` cell columns. A point scatters only to
+// the nodes of its own strip and the first node line of each neighbouring strip, so strips two
+// apart never touch the same node: points-to-grid runs the even strips in parallel, then the odd
+// ones. Inside a strip the points are visited in index order, so every node sums its
+// contributions in the same order whatever the thread count.
+#include <cstdint>
 #include <vector>
 
 #include "config/site_config.hpp"
@@ -8,14 +17,44 @@
 
 namespace runout::core {
 
-// Per-step scratch arrays, sized once (no allocation in the time loop).
-struct Workspace {
-  std::vector<Mat2> velocity_gradient;  // L = grad v at each point, 1/s
-  std::vector<Vec2> x_next;             // positions after this step
-  std::vector<double> cell_volume;      // F-bar: sum of point volumes in a cell
-  std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell
-  void resize(std::size_t n_points, int n_cells);
+// The points of each strip, as index lists into Points (stable: increasing index in a strip).
+struct PointBins {
+  // Wide enough that same-colour strips are disjoint for the widest stencil (3 nodes: a strip of
+  // w cell columns touches w + 3 node lines), narrow enough to give two threads work.
+  static constexpr int strip_width = 4;
+  int n_strips = 0;
+  std::vector<std::int32_t> begin;    // n_strips + 1 offsets into `points`
+  std::vector<std::int32_t> points;   // point indices, strip by strip
+  std::vector<std::int32_t> strip_of; // scratch: each point's strip
+  std::vector<std::int32_t> cursor;   // scratch: next free place in each strip
+  NodeBox reach;                      // the nodes the points' stencils (and wall images) can touch
+
+  void resize(std::size_t n_points, const GridGeometry& grid);
+  void build(const std::vector<Vec2>& x, const GridGeometry& grid);
 };
+
+// Per-step scratch arrays, sized once (no allocation in the time loop). A step writes the new
+// point state here and swaps it in only once the step has passed every check, so a failed step
+// leaves the points as they were (the last good state, to checkpoint).
+struct Workspace {
+  std::vector<Mat2> velocity_gradient;     // L = grad v at each point, 1/s
+  std::vector<Vec2> x_next;                // positions after this step
+  std::vector<Vec2> v_next;
+  std::vector<Mat2> C_next;
+  std::vector<Mat2> F_next;
+  std::vector<Sym3> sigma_next;
+  std::vector<double> eps_p_next;
+  std::vector<std::int32_t> cell_count;    // reordering the points by cell: a counting sort
+  std::vector<double> cell_volume;         // F-bar: sum of point volumes in a cell
+  std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell
+  std::vector<double> block_sum;           // deterministic reductions: one partial sum a block
+  PointBins bins;
+  void resize(std::size_t n_points, const GridGeometry& grid);
+};
+
+// Points a reduction block: partial sums over fixed blocks of points, added in block order, give
+// the same total for any thread count.
+inline constexpr std::size_t reduction_block = 1024;
 
 struct TransferResult {
   double max_speed = 0.0;    // largest point speed after the step, m/s
@@ -23,12 +62,12 @@ struct TransferResult {
 
 struct Kernels {
   // Mass, APIC momentum, internal force -V sigma grad(w) and gravity m w g on the nodes.
-  void (*points_to_grid)(const Points& points, const Vec2& gravity, bool apic, Grid& grid);
-  // MUSL's second transfer: momentum only, from the updated point velocities.
-  void (*momentum_to_grid)(const Points& points, bool apic, Grid& grid);
-  // Velocities (and the APIC matrix) back to the points; next positions into the workspace; the
-  // velocity gradient too when `with_gradient` (USL).
-  TransferResult (*grid_to_points)(const Grid& grid, double dt, bool apic, bool with_gradient, Points& points,
+  void (*points_to_grid)(const Points& points, const PointBins& bins, const Vec2& gravity, bool apic, Grid& grid);
+  // MUSL's second transfer: momentum only, from the updated point velocities (v_next, C_next).
+  void (*momentum_to_grid)(const Points& points, const Workspace& work, bool apic, Grid& grid);
+  // Velocities, the APIC matrix and the next positions into the workspace (v_next, C_next,
+  // x_next); the velocity gradient too when `with_gradient` (USL).
+  TransferResult (*grid_to_points)(const Grid& grid, double dt, bool apic, bool with_gradient, const Points& points,
                                    Workspace& work);
   // The velocity gradient alone (MUSL), at the points' current positions.
   void (*velocity_gradient)(const Grid& grid, const Points& points, Workspace& work);

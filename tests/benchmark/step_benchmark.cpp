@@ -1,0 +1,126 @@
+// Google Benchmark kernels of the explicit step (docs/performance.md): each phase alone and the
+// whole step, on the peer's problem (ARCHITECTURE.md, "Performance targets"; issue "Performance"):
+// a Mohr-Coulomb sand column 0.2 m wide and 0.4 m high, 4 mm cells, 2 x 2 points a cell
+// (20,000 points) in a 1.0 m long domain (250 x 107 cells), released and run 200 steps so that the
+// points move and yield before timing starts.
+//
+//   build/tests/runout_benchmarks --benchmark_counters_tabular=true
+//
+// Arguments: shape (0 linear, 1 quadratic B-spline), threads. Counters: point-updates per second
+// (points x steps / wall time).
+#include <benchmark/benchmark.h>
+
+#include <omp.h>
+
+#include <cmath>
+#include <memory>
+
+#include "core/simulation.hpp"
+#include "domain/scene.hpp"
+
+namespace runout {
+namespace {
+
+config::SiteConfig peer_problem(config::ShapeFunction shape) {
+  config::SiteConfig site;
+  site.name = "benchmark";
+  site.step.height = 0.4;
+  site.step.aspect_ratio = 2.0;
+  site.step.domain_length = 1.0;
+  site.grid.cell_size = 0.004;
+  site.grid.points_per_cell = 2;
+  site.grid.shape = shape;
+  site.grid.seeding = config::Seeding::lattice;
+  config::MaterialConfig sand;
+  sand.name = "sand";
+  sand.density = 1600.0;
+  sand.youngs_modulus = 10.0e6;
+  sand.poisson_ratio = 0.3;
+  sand.cohesion = 1.0;
+  sand.friction_angle = 30.0 * M_PI / 180.0;
+  sand.tension_cutoff = 1.0;
+  site.materials = {sand};
+  return site;
+}
+
+// One simulation per (shape, threads), released and moving.
+std::unique_ptr<core::Simulation> moving_simulation(const benchmark::State& state) {
+  const auto shape = state.range(0) == 0 ? config::ShapeFunction::linear : config::ShapeFunction::bspline2;
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  auto simulation = std::make_unique<core::Simulation>(domain::build_scene(peer_problem(shape)));
+  simulation->form_initial_state();
+  for (int k = 0; k < 200; ++k) simulation->step();
+  return simulation;
+}
+
+void set_counters(benchmark::State& state, const core::Simulation& simulation) {
+  state.counters["points"] = static_cast<double>(simulation.points().size());
+  state.counters["point_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(simulation.points().size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+
+void whole_step(benchmark::State& state) {
+  auto simulation = moving_simulation(state);
+  for (auto _ : state) simulation->step();
+  set_counters(state, *simulation);
+}
+
+void points_to_grid(benchmark::State& state) {
+  auto simulation = moving_simulation(state);
+  simulation->bin_points(1);
+  for (auto _ : state) simulation->transfer_to_grid();
+  set_counters(state, *simulation);
+}
+
+// The grid phase changes the grid it works on (walls fold their images in), so every iteration
+// starts from a fresh points-to-grid transfer, not timed.
+void grid_update(benchmark::State& state) {
+  auto simulation = moving_simulation(state);
+  const double dt = simulation->time_step_estimate();
+  simulation->bin_points(1);
+  for (auto _ : state) {
+    state.PauseTiming();
+    simulation->transfer_to_grid();
+    state.ResumeTiming();
+    simulation->update_grid(dt, false, nullptr);
+  }
+  set_counters(state, *simulation);
+}
+
+void grid_to_points(benchmark::State& state) {
+  auto simulation = moving_simulation(state);
+  const double dt = simulation->time_step_estimate();
+  simulation->bin_points(1);
+  simulation->transfer_to_grid();
+  simulation->update_grid(dt, false, nullptr);
+  for (auto _ : state) benchmark::DoNotOptimize(simulation->transfer_to_points(dt, false));
+  set_counters(state, *simulation);
+}
+
+void stress_update(benchmark::State& state) {
+  auto simulation = moving_simulation(state);
+  const double dt = simulation->time_step_estimate();
+  simulation->bin_points(1);
+  simulation->transfer_to_grid();
+  simulation->update_grid(dt, false, nullptr);
+  simulation->transfer_to_points(dt, false);
+  for (auto _ : state) benchmark::DoNotOptimize(simulation->update_stress(dt));
+  set_counters(state, *simulation);
+}
+
+void shapes_and_threads(benchmark::internal::Benchmark* benchmark) {
+  benchmark->ArgNames({"bspline2", "threads"});
+  for (int shape : {0, 1}) {
+    for (int threads : {1, 2}) benchmark->Args({shape, threads});
+  }
+  benchmark->Unit(benchmark::kMicrosecond)->UseRealTime();
+}
+
+BENCHMARK(whole_step)->Apply(shapes_and_threads);
+BENCHMARK(points_to_grid)->Apply(shapes_and_threads);
+BENCHMARK(grid_update)->Apply(shapes_and_threads);
+BENCHMARK(grid_to_points)->Apply(shapes_and_threads);
+BENCHMARK(stress_update)->Apply(shapes_and_threads);
+
+}  // namespace
+}  // namespace runout

@@ -1,0 +1,76 @@
+// The step gives the same bits on 1 and 2 threads (docs/theory.md, "One explicit step"): every
+// node sums its contributions in an order fixed by the strips and the point order, and every sum
+// over points adds fixed blocks in order. The reference is the 1-thread run, an independent
+// execution of the same algorithm; any race or thread-dependent reduction shows as a difference
+// in the last bits within a few steps, long before it shows in the physics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/simulation.hpp"
+#include "domain/scene.hpp"
+
+namespace runout {
+namespace {
+
+// A step collapse with enough points (5000) that every loop takes its parallel path
+// (core::worth_parallel), run past a reordering of the points (every 32 steps) and well into the
+// collapse, where many points yield.
+config::SiteConfig collapse(int threads) {
+  config::SiteConfig site;
+  site.name = "threads";
+  site.step.height = 0.4;
+  site.step.aspect_ratio = 2.0;
+  site.step.domain_length = 0.8;
+  site.grid.cell_size = 0.008;
+  site.solver.threads = threads;
+  config::MaterialConfig sand;
+  sand.name = "sand";
+  sand.density = 1600.0;
+  sand.youngs_modulus = 10.0e6;
+  sand.poisson_ratio = 0.3;
+  sand.cohesion = 1.0;
+  sand.friction_angle = 30.0 * M_PI / 180.0;
+  sand.tension_cutoff = 1.0;
+  site.materials = {sand};
+  return site;
+}
+
+core::Simulation run(int threads, int steps) {
+  core::Simulation simulation(domain::build_scene(collapse(threads)));
+  simulation.form_initial_state();
+  for (int k = 0; k < steps; ++k) simulation.step();
+  return simulation;
+}
+
+TEST(ThreadCount, TwoThreadsGiveTheBitsOfOne) {
+  const int steps = 400;
+  const core::Simulation one = run(1, steps);
+  const core::Simulation two = run(2, steps);
+  ASSERT_EQ(one.threads(), 1);
+  ASSERT_EQ(two.threads(), 2);
+  const auto& a = one.points();
+  const auto& b = two.points();
+  ASSERT_GT(a.size(), 4096u) << "too few points for the parallel paths";
+  ASSERT_EQ(a.size(), b.size());
+  int yielded = 0;
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    ASSERT_EQ(a.id[p], b.id[p]) << p;
+    EXPECT_EQ(a.x[p], b.x[p]) << "point " << a.id[p];
+    EXPECT_EQ(a.v[p], b.v[p]) << "point " << a.id[p];
+    EXPECT_EQ(a.C[p], b.C[p]) << "point " << a.id[p];
+    EXPECT_EQ(a.F[p], b.F[p]) << "point " << a.id[p];
+    EXPECT_EQ(a.sigma[p].xx, b.sigma[p].xx) << "point " << a.id[p];
+    EXPECT_EQ(a.sigma[p].zz, b.sigma[p].zz) << "point " << a.id[p];
+    EXPECT_EQ(a.sigma[p].xz, b.sigma[p].xz) << "point " << a.id[p];
+    EXPECT_EQ(a.sigma[p].yy, b.sigma[p].yy) << "point " << a.id[p];
+    EXPECT_EQ(a.eps_p[p], b.eps_p[p]) << "point " << a.id[p];
+    yielded += a.eps_p[p] > 0.0;
+  }
+  EXPECT_GT(yielded, static_cast<int>(a.size() / 20)) << "the collapse should be under way";
+  EXPECT_EQ(one.time(), two.time());
+  EXPECT_EQ(one.energies().residual, two.energies().residual);
+}
+
+}  // namespace
+}  // namespace runout
