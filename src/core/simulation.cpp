@@ -519,8 +519,18 @@ void Simulation::mark_release() {
 
 SimulationState Simulation::state() const {
   if (!recording_) throw std::logic_error("Simulation::state() before form_initial_state()");
-  return {time_,          n_steps_,           max_speed_,           grid_mass_error_, internal_work_,
-          potential_at_release_, elastic_at_release_, kinetic_at_release_, points_, boundaries_.walls()};
+  return {time_,
+          n_steps_,
+          max_speed_,
+          grid_mass_error_,
+          internal_work_,
+          potential_at_release_,
+          elastic_at_release_,
+          kinetic_at_release_,
+          total_mass_,
+          initial_volume_,
+          points_,
+          boundaries_.walls()};
 }
 
 void Simulation::restore(const SimulationState& state) {
@@ -539,9 +549,18 @@ void Simulation::restore(const SimulationState& state) {
                                   "' is not the scene's wall '" + boundaries_.walls()[w].wall.name + "'");
     }
   }
-  points_ = state.points;
+  const auto& saved = state.points;
+  const std::size_t n = saved.size();
+  const bool complete = saved.x_start.size() == n && saved.v.size() == n && saved.C.size() == n &&
+                        saved.F.size() == n && saved.mass.size() == n && saved.volume0.size() == n &&
+                        saved.sigma.size() == n && saved.eps_p.size() == n && saved.material.size() == n &&
+                        saved.zone.size() == n && saved.id.size() == n;
+  if (!complete) throw std::invalid_argument("the saved state's point fields differ in length");
+  points_ = saved;
   boundaries_.walls() = state.walls;
   prepare_points();
+  total_mass_ = state.total_mass;
+  initial_volume_ = state.initial_volume;
   time_ = state.time;
   n_steps_ = state.n_steps;
   max_speed_ = state.max_speed;

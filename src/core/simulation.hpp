@@ -45,6 +45,8 @@ struct SimulationState {
   double potential_at_release = 0.0;
   double elastic_at_release = 0.0;
   double kinetic_at_release = 0.0;
+  double total_mass = 0.0;        // kg/m, summed at release in the seeding order
+  double initial_volume = 0.0;    // m2, likewise
   Points points;
   std::vector<WallState> walls;
 };

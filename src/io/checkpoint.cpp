@@ -235,13 +235,14 @@ void write_points(hid_t file, const core::Points& points) {
   write_array(group, "eps_p", points.eps_p, 1, "1");
   write_array(group, "material", points.material, 1, "index into the scene's materials");
   write_array(group, "zone", points.zone, 1, "index into the scene's zones");
+  write_array(group, "id", points.id, 1, "the point's number at seeding");
 }
 
 void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
   Handle group = create_group(file, "walls");
   std::vector<std::string> name, kind;
   std::vector<std::int32_t> axis, material_side, node_line, active;
-  std::vector<double> position, friction, normal_velocity, removal_time, normal_force, dissipated;
+  std::vector<double> position, friction, normal_velocity, removal_time, normal_force, dissipated, work;
   for (const auto& state : walls) {
     const auto& wall = state.wall;
     name.push_back(wall.name);
@@ -256,6 +257,7 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
     removal_time.push_back(wall.removal_time);
     normal_force.push_back(state.normal_force);
     dissipated.push_back(state.dissipated);
+    work.push_back(state.work);
   }
   write_texts(group, "name", name);
   write_texts(group, "kind", kind);
@@ -269,6 +271,7 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
   write_array(group, "active", active, 1, "1: in place, 0: removed");
   write_array(group, "normal_force_N_m", normal_force, 1);
   write_array(group, "dissipated_J_m", dissipated, 1);
+  write_array(group, "work_J_m", work, 1);
 }
 
 void write_samples(hid_t file, std::vector<metrics::Sample> samples, double initial_mass, double initial_volume) {
@@ -345,6 +348,8 @@ void write_root(hid_t file, const Checkpoint& checkpoint) {
   set_real(file, "potential_at_release_J_m", state.potential_at_release);
   set_real(file, "elastic_at_release_J_m", state.elastic_at_release);
   set_real(file, "kinetic_at_release_J_m", state.kinetic_at_release);
+  set_real(file, "total_mass_kg_m", state.total_mass);
+  set_real(file, "initial_volume_m2", state.initial_volume);
 }
 
 // ---- reading ----------------------------------------------------------------------------------
@@ -512,6 +517,7 @@ core::Points read_points(const Reader& reader, hid_t file) {
   points.eps_p = reader.array<double>(group, where, "eps_p", 1, n);
   points.material = reader.array<std::int32_t>(group, where, "material", 1, n);
   points.zone = reader.array<std::int32_t>(group, where, "zone", 1, n);
+  points.id = reader.array<std::int32_t>(group, where, "id", 1, n);
   return points;
 }
 
@@ -531,6 +537,7 @@ std::vector<core::WallState> read_walls(const Reader& reader, hid_t file) {
   const auto active = reader.array<std::int32_t>(group, where, "active", 1, n);
   const auto normal_force = reader.array<double>(group, where, "normal_force_N_m", 1, n);
   const auto dissipated = reader.array<double>(group, where, "dissipated_J_m", 1, n);
+  const auto work = reader.array<double>(group, where, "work_J_m", 1, n);
   std::vector<core::WallState> walls(name.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
     auto& wall = walls[w].wall;
@@ -549,6 +556,7 @@ std::vector<core::WallState> read_walls(const Reader& reader, hid_t file) {
     walls[w].active = active[w] != 0;
     walls[w].normal_force = normal_force[w];
     walls[w].dissipated = dissipated[w];
+    walls[w].work = work[w];
   }
   return walls;
 }
@@ -620,6 +628,8 @@ Checkpoint read_content(const Reader& reader, hid_t file) {
   state.potential_at_release = reader.real(file, "/", "potential_at_release_J_m");
   state.elastic_at_release = reader.real(file, "/", "elastic_at_release_J_m");
   state.kinetic_at_release = reader.real(file, "/", "kinetic_at_release_J_m");
+  state.total_mass = reader.real(file, "/", "total_mass_kg_m");
+  state.initial_volume = reader.real(file, "/", "initial_volume_m2");
   state.points = read_points(reader, file);
   state.walls = read_walls(reader, file);
   checkpoint.samples = read_samples(reader, file, checkpoint);

@@ -134,7 +134,7 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
   const std::size_t n = points.size();
   std::vector<double> positions(2 * n), velocity(2 * n), displacement(2 * n), stress(4 * n), plastic_strain(n),
       volume(n), pressure(n);
-  std::vector<std::int32_t> material(n), flowing(n);
+  std::vector<std::int32_t> material(n), flowing(n), id(n);
   const double flowing_speed = recorder.flowing_speed();
   for (std::size_t p = 0; p < n; ++p) {
     positions[2 * p] = points.x[p].x();
@@ -152,6 +152,7 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
     volume[p] = points.volume(p);
     pressure[p] = -s.trace() / 3.0;
     material[p] = points.material[p];
+    id[p] = points.id[p];
     flowing[p] = points.v[p].norm() > flowing_speed ? 1 : 0;
   }
   const auto provenance = as_vtk_provenance(provenance_);
@@ -161,7 +162,7 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
                    {vector_xz_field("velocity", velocity), vector_xz_field("displacement", displacement),
                     plane_strain_tensor_field("effective_stress", stress), scalar_field("plastic_strain", plastic_strain),
                     scalar_field("volume", volume), scalar_field("mean_pressure", pressure)},
-                   {{"material", material}, {"flowing", flowing}}, provenance);
+                   {{"id", id}, {"material", material}, {"flowing", flowing}}, provenance);
 
   const auto& grid = simulation.grid();
   const auto& geometry = grid.geometry;

@@ -282,7 +282,8 @@ TEST_F(TinyRun, PointFramesHoldEveryFieldOfEveryPoint) {
     const char* name;
     int components;
   } fields[] = {{"velocity", 3},     {"displacement", 3},  {"effective_stress", 6}, {"plastic_strain", 1},
-                {"volume", 1},       {"mean_pressure", 1}, {"material", 1},         {"flowing", 1}};
+                {"volume", 1},       {"mean_pressure", 1}, {"material", 1},         {"flowing", 1},
+                {"id", 1}};
   std::vector<vtkSmartPointer<vtkPolyData>> frames;
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());

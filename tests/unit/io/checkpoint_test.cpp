@@ -62,6 +62,8 @@ Checkpoint example_checkpoint(int n_points) {
   state.potential_at_release = -123.5;
   state.elastic_at_release = nan_with_payload;
   state.kinetic_at_release = std::numeric_limits<double>::infinity();
+  state.total_mass = 12345.678;
+  state.initial_volume = 0.1125;
   auto& points = state.points;
   for (int p = 0; p < n_points; ++p) {
     points.x.emplace_back(marker(1, p, 0), marker(1, p, 1));
@@ -79,6 +81,7 @@ Checkpoint example_checkpoint(int n_points) {
     points.eps_p.push_back(p == 0 ? subnormal : marker(9, p, 0));
     points.material.push_back(p % 3);
     points.zone.push_back(-p);
+    points.id.push_back(7 * p + 3);
   }
   core::WallState back;
   back.wall = {"back", 0, 0.0, +1, domain::WallKind::mirror, 0.0, 0.0, std::numeric_limits<double>::infinity()};
@@ -92,6 +95,7 @@ Checkpoint example_checkpoint(int n_points) {
   gate.active = false;
   gate.normal_force = -0.0;
   gate.dissipated = 42.0625;
+  gate.work = -3.0e-7;
   state.walls = {back, gate};
   checkpoint.relaxation = {1234, 3.5e-6, 1e-5, true};
   for (int k = 0; k < 3; ++k) {
@@ -143,6 +147,8 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_TRUE(same_bits(s.potential_at_release, t.potential_at_release));
   EXPECT_TRUE(same_bits(s.elastic_at_release, t.elastic_at_release));
   EXPECT_TRUE(same_bits(s.kinetic_at_release, t.kinetic_at_release));
+  EXPECT_TRUE(same_bits(s.total_mass, t.total_mass));
+  EXPECT_TRUE(same_bits(s.initial_volume, t.initial_volume));
   ASSERT_EQ(s.points.size(), t.points.size());
   ASSERT_EQ(t.points.x_start.size(), t.points.size());
   ASSERT_EQ(t.points.material.size(), t.points.size());
@@ -166,6 +172,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_TRUE(same_bits(s.points.eps_p[p], t.points.eps_p[p]));
     EXPECT_EQ(s.points.material[p], t.points.material[p]);
     EXPECT_EQ(s.points.zone[p], t.points.zone[p]);
+    EXPECT_EQ(s.points.id[p], t.points.id[p]);
   }
   ASSERT_EQ(s.walls.size(), t.walls.size());
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
@@ -183,6 +190,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_EQ(u.active, v.active);
     EXPECT_TRUE(same_bits(u.normal_force, v.normal_force));
     EXPECT_TRUE(same_bits(u.dissipated, v.dissipated));
+    EXPECT_TRUE(same_bits(u.work, v.work));
   }
   EXPECT_EQ(a.relaxation.n_steps, b.relaxation.n_steps);
   EXPECT_TRUE(same_bits(a.relaxation.out_of_balance, b.relaxation.out_of_balance));
