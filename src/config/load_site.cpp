@@ -164,7 +164,8 @@ std::string shortened(const std::string& line) {
     run = k > 0 && line[k] == line[k - 1] ? run + 1 : 1;
     if (run <= longest_run) squeezed += line[k];
   }
-  return excerpt(squeezed, longest_hinted_text);
+  const std::size_t cut = schema::character_boundary(squeezed, longest_hinted_text);
+  return cut < squeezed.size() ? squeezed.substr(0, cut) + "... (" + std::to_string(line.size()) + " bytes)" : squeezed;
 }
 
 // toml11's multi-line report ("[error] toml::parse_table: invalid line format / --> file / 5 |
@@ -221,7 +222,8 @@ std::string clean_toml_message(const std::string& what) {
   } else if (message.find("already exists") != std::string::npos) {
     message += ". Each key, and each [table], may appear only once in a file";
   }
-  return message;
+  // The quoted source line may hold any byte of the file: control characters are written out.
+  return excerpt(message, message.size());
 }
 
 // ---- reading a file into a Document ----
@@ -470,7 +472,7 @@ Value to_value(const Key& key, const Entry& entry) {
       }
       const std::string text = value.as_string().str;
       if (!key.choices.empty() && std::find(key.choices.begin(), key.choices.end(), text) == key.choices.end()) {
-        throw error("must be one of " + join(key.choices, ", ", "\"", "\"") + " (got \"" + text + "\")" +
+        throw error("must be one of " + join(key.choices, ", ", "\"", "\"") + " (got \"" + excerpt(text) + "\")" +
                     suggestion(schema::closest_matches(text, key.choices), "\"", "\""));
       }
       return text;
@@ -559,7 +561,7 @@ Override split_override(const std::string& raw) {
   if (equals == std::string::npos || trim(raw.substr(0, equals)).empty()) {
     throw ConfigError(override_source, 0, "",
                       "expected key=value (e.g. grid.cell_size_m=0.01 or material.friction_angle_deg=25), got '" +
-                          raw + "'");
+                          excerpt(raw) + "'");
   }
   return {trim(raw.substr(0, equals)), trim(raw.substr(equals + 1))};
 }
@@ -663,7 +665,7 @@ fs::path resolve_material(const std::string& reference, const fs::path& site_fol
   std::sort(known.begin(), known.end());
   known.erase(std::unique(known.begin(), known.end()), known.end());
   throw ConfigError(error_file, error_line, key,
-                    "material " + single_quoted(reference) + " not found; looked for " + join(looked, ", ", "", "") +
+                    "material " + single_quoted(excerpt(reference)) + " not found; looked for " + join(looked, ", ", "", "") +
                         suggestion(schema::closest_matches(reference, known)));
 }
 

@@ -460,11 +460,32 @@ std::string format_number(double value) {
   return text;
 }
 
-std::string excerpt(const std::string& text, std::size_t longest) {
-  if (text.size() <= longest) return text;
+std::size_t character_boundary(const std::string& text, std::size_t longest) {
+  if (text.size() <= longest) return text.size();
   std::size_t cut = longest;
   while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // continuation bytes
-  return text.substr(0, cut) + "... (" + std::to_string(text.size()) + " bytes)";
+  return cut;
+}
+
+std::string excerpt(const std::string& text, std::size_t longest) {
+  const std::size_t cut = character_boundary(text, longest);
+  std::string shown;
+  for (std::size_t k = 0; k < cut; ++k) {
+    const auto byte = static_cast<unsigned char>(text[k]);
+    if (byte == '\n') {
+      shown += "\\n";
+    } else if (byte == '\t') {
+      shown += "\\t";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\x%02x", byte);
+      shown += code;
+    } else {
+      shown += text[k];
+    }
+  }
+  if (cut < text.size()) shown += "... (" + std::to_string(text.size()) + " bytes)";
+  return shown;
 }
 
 std::string describe_range(const Range& range) {

@@ -95,8 +95,12 @@ std::uint64_t fnv1a_64(std::string_view text);
 
 // A number as a person writes it: 12 significant digits, no trailing zeros, 1e-05 -> 1e-5.
 std::string format_number(double value);
-// Text quoted back in a message, cut to `longest` bytes (on a UTF-8 character boundary) followed
-// by "... (N bytes)": a value or a key may be a megabyte of garbage.
+// Where to cut `text` to at most `longest` bytes without splitting a UTF-8 character.
+std::size_t character_boundary(const std::string& text, std::size_t longest);
+// Text quoted back in a message: cut to `longest` bytes (on a UTF-8 character boundary) followed
+// by "... (N bytes)", since a value or a key may be a megabyte of garbage, and with control
+// characters written as \n, \t, \x1b, ... so that a message is one line and cannot drive the
+// terminal.
 std::string excerpt(const std::string& text, std::size_t longest = 80);
 // "must be > 0", "[0, 89]", "(0, 1e6]": the range in the key's file unit.
 std::string describe_range(const Range& range);

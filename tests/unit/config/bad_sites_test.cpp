@@ -185,6 +185,19 @@ TEST(BadSites, MegabyteKeyIsReportedAsUnknown) {
       << what.substr(0, 400);
 }
 
+TEST(BadSites, ControlCharactersAreWrittenOut) {
+  // Not a crash, but noticed while fuzzing: a string with an escape sequence and a newline was
+  // echoed as it was, so that the message spanned lines and could recolour the terminal. TOML's
+  // \u001b and \n are the bytes 0x1b and 0x0a in the value; the message writes them as \x1b and \n.
+  const ScratchSite scratch("control_characters");
+  const ConfigError error =
+      load_error(scratch.write("[site]\nkind = \"step_collapse\"\n[base]\nmodel = \"a\\u001b[31mb\\nc\"\n"));
+  const std::string what = error.what();
+  EXPECT_EQ(error.key(), "base.model");
+  EXPECT_NE(what.find("(got \"a\\x1b[31mb\\nc\")"), std::string::npos) << what;
+  EXPECT_EQ(what.find_first_of("\n\x1b"), std::string::npos) << what;
+}
+
 TEST(BadSites, FileLargerThanSixteenMebibytes) {
   // Not found by fuzzing: a "regular file" of unbounded size (/proc/kcore) named as a material
   // would be read whole. 16 MiB + 1 byte of comment lines is refused before parsing.
