@@ -314,7 +314,7 @@ int run(const RunOptions& options) {
   } else {
     recorder.sample(simulation, simulation.time_step_estimate());
     outputs.write_terrain(simulation);
-    outputs.write_frame(simulation, recorder);
+    outputs.write_frame(simulation, recorder, output.vtk);
     schedule = {output.sample_interval, output.frame_interval, output.checkpoint_interval};
     if (output.checkpoint_interval > 0.0) save_checkpoint(io::RunStatus::running, "");  // at release
   }
@@ -366,7 +366,7 @@ int run(const RunOptions& options) {
   // The checkpoints of an interrupted or failed run were written above, before this last sample
   // and frame, so that a resumed run goes on exactly as the uninterrupted one.
   if (recorder.samples().back().step != simulation.n_steps()) recorder.sample(simulation, simulation.time_step_estimate());
-  if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder);
+  if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder, output.vtk);
   if (status == exit_ok) save_checkpoint(io::RunStatus::finished, stop_reason);
   const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const metrics::Summary summary = recorder.summary(simulation, stop_reason);

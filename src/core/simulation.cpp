@@ -428,6 +428,7 @@ double Simulation::advance(bool relaxing, double* out_of_balance, long step_inde
   lap(&PhaseTimes::stress);
   check_and_commit(dt, sums, transfer);
   lap(&PhaseTimes::checks);
+  if (!relaxing) ++phase_times_.steps;
   return dt;
 }
 
@@ -504,6 +505,7 @@ void Simulation::mark_release() {
   }
   max_speed_ = 0.0;
   recording_ = true;
+  phase_times_ = {};
   time_ = 0.0;
   n_steps_ = 0;
   internal_work_ = 0.0;

@@ -51,8 +51,10 @@ struct SimulationState {
   std::vector<WallState> walls;
 };
 
-// Wall time spent in each phase of the explicit step, cumulative, s (docs/performance.md).
+// Wall time spent in each phase of the explicit step since release (or since a resume), s
+// (docs/performance.md); relaxation steps are not counted.
 struct PhaseTimes {
+  long steps = 0;
   double bins = 0.0;        // grouping the points by strip, reordering them by cell
   double to_grid = 0.0;     // points-to-grid (MUSL: both transfers)
   double grid = 0.0;        // nodal velocities, walls, contact, damping

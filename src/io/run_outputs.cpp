@@ -1,5 +1,7 @@
 #include "io/run_outputs.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -129,7 +131,20 @@ void RunOutputs::write_terrain(const core::Simulation& simulation) {
   write_polyline_vtp(folder_ / "terrain.vtp", xz, as_vtk_provenance(provenance_));
 }
 
-void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder) {
+void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder, bool vtk) {
+  if (vtk) write_vtk_frame(simulation, recorder);
+  const double time = simulation.time();
+  state_->last_frame_time = time;
+  const metrics::DepositProfile profile = recorder.profile(simulation);
+  for (std::size_t k = 0; k < profile.thickness.size(); ++k) {
+    state_->profile_rows.push_back({time, profile.bin_center(k), profile.thickness[k], profile.surface[k]});
+  }
+  write_csv_atomically(folder_ / "profiles.csv", {"time_s", "x_m", "thickness_m", "surface_m"}, state_->profile_rows);
+  write_timeseries(recorder);
+  write_log();
+}
+
+void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metrics::Recorder& recorder) {
   const auto& points = simulation.points();
   const std::size_t n = points.size();
   std::vector<double> positions(2 * n), velocity(2 * n), displacement(2 * n), stress(4 * n), plastic_strain(n),
@@ -189,15 +204,6 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
   state_->series.add(time, points_file, 0);
   state_->series.add(time, grid_file, 1);
   ++state_->n_frames;
-  state_->last_frame_time = time;
-
-  const metrics::DepositProfile profile = recorder.profile(simulation);
-  for (std::size_t k = 0; k < profile.thickness.size(); ++k) {
-    state_->profile_rows.push_back({time, profile.bin_center(k), profile.thickness[k], profile.surface[k]});
-  }
-  write_csv_atomically(folder_ / "profiles.csv", {"time_s", "x_m", "thickness_m", "surface_m"}, state_->profile_rows);
-  write_timeseries(recorder);
-  write_log();
 }
 
 void RunOutputs::write_timeseries(const metrics::Recorder& recorder) {
@@ -244,6 +250,27 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("site_file", provenance_.site_file)
       .set("command_line", provenance_.command_line);
   if (!provenance_.resumed_from.empty()) provenance.set("resumed_from", provenance_.resumed_from);
+  // The explicit step's own cost (this session: since release, or since the resume).
+  const core::PhaseTimes& phases = simulation.phase_times();
+  const double step_time = phases.total();
+  JsonObject phase_seconds;
+  phase_seconds.set("bins_and_reordering", phases.bins)
+      .set("points_to_grid", phases.to_grid)
+      .set("grid_and_walls", phases.grid)
+      .set("grid_to_points", phases.to_points)
+      .set("stress_update", phases.stress)
+      .set("guards_and_commit", phases.checks);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  JsonObject performance;
+  performance.set("threads", simulation.threads())
+      .set("steps", phases.steps)
+      .set("step_wall_time_s", step_time)
+      .set("point_updates_per_s",
+           step_time > 0.0 ? static_cast<double>(phases.steps) * static_cast<double>(simulation.points().size()) / step_time
+                           : 0.0)
+      .set("phase_seconds", phase_seconds)
+      .set("peak_rss_bytes", static_cast<double>(usage.ru_maxrss) * 1024.0);
   JsonObject root;
   root.set("site", scene.config.name)
       .set("aspect_ratio", s.aspect_ratio)
@@ -271,6 +298,7 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("end_time_s", simulation.time())
       .set("stop_reason", s.stop_reason)
       .set("wall_time_s", wall_time_s)
+      .set("performance", performance)
       .set("provenance", provenance);
   write_json_atomically(folder_ / "metrics.json", root);
 }

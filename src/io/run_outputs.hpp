@@ -52,9 +52,10 @@ class RunOutputs {
   WrittenOutputs written() const;
 
   void write_terrain(const core::Simulation& simulation);
-  // A frame of every point field and of the grid, appended to run.pvd; the deposit profile at this
-  // time joins profiles.csv; timeseries.csv and run.log are brought up to date.
-  void write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder);
+  // A frame of every point field and of the grid, appended to run.pvd (unless `vtk` is false:
+  // output.vtk); the deposit profile at this time joins profiles.csv; timeseries.csv and run.log
+  // are brought up to date.
+  void write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder, bool vtk = true);
   void write_metrics(const metrics::Summary& summary, const core::RelaxationReport& relaxation,
                      double wall_time_s, const core::Simulation& simulation);
   void write_summary_figure(const core::Simulation& simulation, const metrics::Recorder& recorder,
@@ -65,6 +66,7 @@ class RunOutputs {
   const std::filesystem::path& folder() const { return folder_; }
 
  private:
+  void write_vtk_frame(const core::Simulation& simulation, const metrics::Recorder& recorder);
   void write_timeseries(const metrics::Recorder& recorder);
   void write_log();
   struct State;

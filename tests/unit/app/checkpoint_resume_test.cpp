@@ -1,6 +1,6 @@
 // Checkpoint and restart through the built `runout` (docs/checkpoint.md):
 // - restart equivalence: a run interrupted by SIGINT (twice) and resumed each time ends with the
-//   numbers of the uninterrupted run: metrics.json except wall_time_s and provenance, and
+//   numbers of the uninterrupted run: metrics.json except wall_time_s, performance and provenance, and
 //   timeseries.csv, profiles.csv and run.pvd byte for byte, and its final state (the finished
 //   run's checkpoint) bit for bit. The reference is the uninterrupted run, an execution path
 //   that never reads a checkpoint; the step is a function of the state alone, so equality is
@@ -85,6 +85,7 @@ json metrics_without_session(const fs::path& output) {
   json metrics = json::parse(read_whole_file(output / "metrics.json"));
   metrics.erase("wall_time_s");
   metrics.erase("provenance");
+  metrics.erase("performance");  // timings and memory of this process
   return metrics;
 }
 
