@@ -228,19 +228,27 @@ std::string clean_toml_message(const std::string& what) {
 
 // ---- reading a file into a Document ----
 
-// toml11 parses arrays and inline tables by recursion, a chain of stack frames a level and slower
-// than linear in the depth: 10,000 nested '[' overflow the stack. Site and material files hold
-// no arrays or inline tables at all, so a few levels are already a mistake; deeper nesting is
-// refused before toml11 sees it.
+// toml11 parses arrays and inline tables by recursion, a chain of stack frames a level, and builds
+// dotted keys part by part in time that grows with the square of their number: 10,000 nested '['
+// overflow the stack, a table header of 20,000 dotted parts takes 15 s. Site and material files
+// hold no arrays or inline tables and keys of at most three parts, so a few levels are already a
+// mistake; deeper nesting is refused before toml11 sees it.
 constexpr int deepest_nesting = 32;
 
-// The line (1-based) where brackets or braces, outside strings and comments, first nest deeper
-// than deepest_nesting; 0 when they never do. A table header [a] or [[a]] counts as 1 or 2.
+// The line (1-based) where the text first nests deeper than deepest_nesting, outside strings and
+// comments: brackets and braces open at once (arrays, inline tables, table headers), or dotted
+// parts of one key or table header; 0 when it never does.
 int line_of_deep_nesting(const std::string& text) {
   enum class Inside { value, comment, basic, literal, multiline_basic, multiline_literal };
   Inside inside = Inside::value;
-  int depth = 0;
+  std::vector<char> open;  // the brackets and braces open here
+  bool in_key = true;      // at a key or a table header, whose dots separate parts
+  int key_parts = 1;
   int line = 1;
+  auto start_key = [&] {
+    in_key = true;
+    key_parts = 1;
+  };
   for (std::size_t k = 0; k < text.size(); ++k) {
     const char c = text[k];
     const bool triple = k + 2 < text.size() && text[k + 1] == c && text[k + 2] == c;
@@ -251,13 +259,22 @@ int line_of_deep_nesting(const std::string& text) {
         if (c == '"') inside = triple ? Inside::multiline_basic : Inside::basic;
         if (c == '\'') inside = triple ? Inside::multiline_literal : Inside::literal;
         if ((c == '"' || c == '\'') && triple) k += 2;
+        if (c == '=') in_key = false;
+        if (c == '.' && in_key && ++key_parts > deepest_nesting) return line;
         if (c == '[' || c == '{') {
-          if (++depth > deepest_nesting) return line;
+          open.push_back(c);
+          if (static_cast<int>(open.size()) > deepest_nesting) return line;
+          if (c == '{') start_key();  // an inline table's keys follow
         }
-        if ((c == ']' || c == '}') && depth > 0) --depth;
+        if ((c == ']' || c == '}') && !open.empty()) open.pop_back();
+        if (c == ',' && !open.empty() && open.back() == '{') start_key();
+        if (c == '\n' && open.empty()) start_key();
         break;
       case Inside::comment:
-        if (c == '\n') inside = Inside::value;
+        if (c == '\n') {
+          inside = Inside::value;
+          if (open.empty()) start_key();
+        }
         break;
       case Inside::basic:
       case Inside::multiline_basic:
@@ -269,6 +286,7 @@ int line_of_deep_nesting(const std::string& text) {
           inside = Inside::value;
         } else if (c == '\n' && inside == Inside::basic) {
           inside = Inside::value;  // an unterminated string: toml11 reports it
+          if (open.empty()) start_key();
         }
         break;
       case Inside::literal:
@@ -278,6 +296,7 @@ int line_of_deep_nesting(const std::string& text) {
           inside = Inside::value;
         } else if (c == '\n' && inside == Inside::literal) {
           inside = Inside::value;
+          if (open.empty()) start_key();
         }
         break;
     }
@@ -288,7 +307,7 @@ int line_of_deep_nesting(const std::string& text) {
 constexpr std::size_t largest_file_bytes = std::size_t{16} << 20;
 
 std::string deep_nesting_message() {
-  return "arrays or inline tables nested more than " + std::to_string(deepest_nesting) +
+  return "arrays, inline tables or dotted keys nested more than " + std::to_string(deepest_nesting) +
          " levels deep; site and material files hold only plain keys under [tables]";
 }
 

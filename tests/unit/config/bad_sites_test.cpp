@@ -59,7 +59,8 @@ const std::vector<BadSite> cases = {
     {"no_site_toml", "no_site_toml", 0, "", "this folder holds no site.toml"},
     // Found while fuzzing (tests/fuzz/fuzz_sites.py; each file says how): before, each was a crash,
     // a hang, exit status 1, or (denormal_cell_size) a nonsense grid accepted.
-    {"deeply_nested_array", "deeply_nested_array/site.toml", 7, "", "arrays or inline tables nested more than 32 levels deep"},
+    {"deeply_nested_array", "deeply_nested_array/site.toml", 7, "", "arrays, inline tables or dotted keys nested more than 32 levels deep"},
+    {"dotted_key_parts", "dotted_key_parts/site.toml", 7, "", "arrays, inline tables or dotted keys nested more than 32 levels deep"},
     {"long_quoted_number", "long_quoted_number/site.toml", 8, "step.height_m", "expected a number (in m), got the string \"" + std::string(80, '1') + "... (100000 bytes)\"; unit m."},
     {"long_line_syntax_error", "long_line_syntax_error/site.toml", 8, "", "TOML syntax error: invalid line format; line 8 `height_m = 1 x x"},
     {"percent_without_digits", "percent_without_digits/site.toml", 7, "", "TOML syntax error: bad float: invalid format; line 7 `cfl = .%`"},
