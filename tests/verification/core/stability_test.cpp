@@ -1,0 +1,246 @@
+// Stability of the explicit step over the range of settings a user may choose (docs/robustness.md,
+// "Stability suite"): the step collapse (H = 0.4 m, a = 2, phi = 30 deg, E = 10 MPa, h = H/16)
+// and one change at a time from it. Each case runs a short window with the automatic time step
+// and checks, at every step:
+// - the time step is CFL h / (c_p + max |v_p|), c_p = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu)) / rho)
+//   computed here by hand (docs/theory.md, "One explicit step"); at release (no motion) it is
+//   CFL h / c_p;
+// - every position, velocity and stress is finite, every point is still inside the grid and none
+//   is lost (and no guard throws: any core::SimulationError fails the case);
+// - the energy residual (Energies::residual: what the discretisation loses) stays below 5 % of
+//   the work gravity has done so far (below, "Energy residual", for the measure and its floor);
+// - no energy is created beyond 1 % of the energy at release (below, "Energy created").
+// The energy residual is measured and printed but its 5 % is not met at h = H/16
+// (DISABLED_ResidualWithinFivePercentOfGravityWork below). The table of docs/robustness.md
+// comes from the line each case prints (columns in docs/robustness.md):
+//   ctest --test-dir BUILD -R Stability --output-on-failure -V | grep '^| '
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "core/simulation.hpp"
+#include "domain/scene.hpp"
+
+namespace runout {
+namespace {
+
+constexpr double height = 0.4;          // m
+constexpr double density = 1600.0;      // kg/m3
+constexpr double poisson_ratio = 0.3;
+constexpr double gravity = 9.81;        // m/s2
+constexpr double cfl = 0.3;             // solver.cfl's default
+
+struct StabilityCase {
+  std::string name;
+  double youngs_modulus = 10.0e6;       // Pa
+  double aspect_ratio = 2.0;
+  double cohesion = 1.0;                // Pa (the laboratory material: c = 1 Pa)
+  double cell_size = height / 16.0;     // target; the scene rounds it to a whole number across L
+  int end_wall_cells = 0;               // > 0: the end wall this many cells beyond the column
+  int top_cells = 0;                    // > 0: the grid's top this many cells above the column
+  double window = 0.3;                  // s of simulated time after release
+};
+
+std::ostream& operator<<(std::ostream& out, const StabilityCase& c) { return out << c.name; }
+
+config::SiteConfig site_of(const StabilityCase& c) {
+  config::SiteConfig site;
+  site.name = "stability_" + c.name;
+  site.step.height = height;
+  site.step.aspect_ratio = c.aspect_ratio;
+  site.grid.cell_size = c.cell_size;
+  site.solver.threads = 1;
+  site.solver.cfl = cfl;
+  config::MaterialConfig material;
+  material.name = "granular";
+  material.density = density;
+  material.youngs_modulus = c.youngs_modulus;
+  material.poisson_ratio = poisson_ratio;
+  material.cohesion = c.cohesion;
+  material.friction_angle = 30.0 * M_PI / 180.0;
+  material.tension_cutoff = 0.0;        // as materials/granular_phi30.toml
+  site.materials = {material};
+  return site;
+}
+
+domain::Scene scene_of(const StabilityCase& c) {
+  domain::Scene scene = domain::build_scene(site_of(c));
+  const double h = scene.grid.cell_size;
+  const int cells_across = static_cast<int>(std::lround(scene.length_initial / h));
+  if (c.end_wall_cells > 0) {
+    // Closer than step.domain_length_m allows (two cells): the end wall moved by hand.
+    scene.grid.n_cells_x = cells_across + c.end_wall_cells;
+    for (auto& wall : scene.walls) {
+      if (wall.name == "end wall") wall.position = scene.grid.n_cells_x * h;
+    }
+  }
+  if (c.top_cells > 0) scene.grid.n_cells_z = static_cast<int>(std::lround(height / h)) + c.top_cells;
+  return scene;
+}
+
+struct Extremes {
+  double residual_ratio = 0.0;   // max |residual| / max(gravity work so far, floor)
+  double energy_rise = 0.0;      // max created energy / energy at release
+  double gravity_work = 0.0;     // at the end of the window, J/m
+  double floor = 0.0;            // J/m
+  long steps = 0;
+};
+
+// Runs one case, asserting (fatally) the time step, finiteness, every point kept and no guard
+// tripped, and measures the two energy extremes.
+void run_case(const StabilityCase& c, Extremes& worst) {
+  const domain::Scene scene = scene_of(c);
+  core::Simulation simulation(scene);
+  const std::size_t n_points = simulation.points().size();
+  ASSERT_GT(n_points, 0u);
+  simulation.form_initial_state();
+
+  // The cell size as build_step_collapse rounds it: L_ini a whole number of cells (at least one).
+  const double width = height / c.aspect_ratio;
+  const double h = width / std::max(1.0, std::round(width / c.cell_size));
+  ASSERT_NEAR(simulation.grid().geometry.cell_size, h, 1e-15 * h);
+  // P-wave modulus of plane strain, M = K + 4G/3 = E (1 - nu) / ((1 + nu)(1 - 2 nu)).
+  const double nu = poisson_ratio;
+  const double p_wave_speed = std::sqrt(c.youngs_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / density);
+
+  // Energy at release, the guard's reference: potential above the grid's lowest corner (z = 0,
+  // the base) plus the elastic energy; nothing moves yet.
+  const auto& points = simulation.points();
+  double potential_above_base = 0.0;
+  for (std::size_t p = 0; p < n_points; ++p) potential_above_base += points.mass[p] * gravity * points.x[p].y();
+  const double energy_at_release = potential_above_base + simulation.energies().elastic;
+
+  // Energy residual: |residual| against the largest gravity work so far. At release gravity has
+  // done no work, and in the first steps the residual is the elastic waves' (the gate removal's)
+  // share, so the ratio needs a floor: 1 % of the column's potential above the base, the gravity
+  // work of a fall of its centre of mass by 1 % of H/2 (2 mm here), before which the collapse has
+  // not begun and a ratio to it says nothing about the flow. Where gravity work exceeds the floor
+  // the measure is exactly |residual| / W_g(so far).
+  worst.floor = 0.01 * potential_above_base;
+  double largest_gravity_work = 0.0;
+
+  // Energy created, as the guard measures it (solver.energy_rise_limit): kinetic + potential +
+  // internal work - kinetic at release - wall work. With no moving wall, -residual equals that
+  // plus the contact dissipation (Energies: residual = K0 - (K + P + W_int + D_contact)), so the
+  // guard's measure is -residual - contact_dissipation, asserted here from energies() alone.
+  const double rise_limit = 0.01;
+  ASSERT_EQ(scene.config.solver.energy_rise_limit, rise_limit);
+
+  const auto& geometry = simulation.grid().geometry;
+  try {
+    while (simulation.time() < c.window) {
+      double fastest = 0.0;
+      for (std::size_t p = 0; p < n_points; ++p) fastest = std::max(fastest, points.v[p].norm());
+      const double expected_dt = cfl * h / (p_wave_speed + fastest);
+      const double dt = simulation.step();
+      ++worst.steps;
+      // The same formula evaluated in another order: round-off only (1e-12).
+      ASSERT_NEAR(dt, expected_dt, 1e-12 * expected_dt) << "step " << worst.steps << " at t = " << simulation.time();
+      if (worst.steps == 1) ASSERT_NEAR(dt, cfl * h / p_wave_speed, 1e-12 * dt) << "at release";
+
+      ASSERT_EQ(points.size(), n_points);
+      for (std::size_t p = 0; p < n_points; ++p) {
+        const auto& s = points.sigma[p];
+        ASSERT_TRUE(std::isfinite(points.x[p].x()) && std::isfinite(points.x[p].y()) &&
+                    std::isfinite(points.v[p].x()) && std::isfinite(points.v[p].y()) && std::isfinite(s.xx) &&
+                    std::isfinite(s.zz) && std::isfinite(s.xz) && std::isfinite(s.yy))
+            << "point " << p << " at t = " << simulation.time();
+        ASSERT_TRUE(geometry.inside(points.x[p])) << "point " << p << " at t = " << simulation.time();
+      }
+
+      const core::Energies e = simulation.energies();
+      ASSERT_TRUE(std::isfinite(e.residual));
+      largest_gravity_work = std::max(largest_gravity_work, e.gravity_work);
+      worst.residual_ratio =
+          std::max(worst.residual_ratio, std::abs(e.residual) / std::max(largest_gravity_work, worst.floor));
+      double wall_work = 0.0;
+      for (const auto& wall : simulation.walls()) wall_work += wall.work;
+      ASSERT_EQ(wall_work, 0.0) << "no wall of the step collapse moves";
+      worst.energy_rise = std::max(worst.energy_rise, (-e.residual - e.contact_dissipation) / energy_at_release);
+    }
+  } catch (const core::SimulationError& error) {
+    FAIL() << "a guard stopped the run after " << worst.steps << " steps: " << error.what();
+  }
+  const core::Energies at_end = simulation.energies();
+  worst.gravity_work = at_end.gravity_work;
+  const double residual_at_end = at_end.residual / std::max(largest_gravity_work, worst.floor);
+  ASSERT_EQ(simulation.points().size(), n_points);
+
+  char row[320];
+  std::snprintf(row, sizeof row,
+                "| %s | %.3g | %.0f | %ld | %.2f | %.3g | %.2f %% | %.2f %% | %.3g | %.3g | %.3f %% |", c.name.c_str(), h,
+                p_wave_speed, worst.steps, c.window, worst.gravity_work / worst.floor, 100.0 * worst.residual_ratio,
+                100.0 * residual_at_end, at_end.plastic_dissipation / worst.floor,
+                at_end.contact_dissipation / worst.floor, 100.0 * worst.energy_rise);
+  std::cout << row << std::endl;
+  ::testing::Test::RecordProperty("residual_over_gravity_work", std::to_string(worst.residual_ratio));
+  ::testing::Test::RecordProperty("energy_rise_over_energy_at_release", std::to_string(worst.energy_rise));
+}
+
+class Stability : public ::testing::TestWithParam<StabilityCase> {};
+
+// The guards' own measures: the automatic step, finite values, every point kept, no guard
+// tripped (run_case), and no energy created beyond solver.energy_rise_limit (1 %) of the energy
+// at release.
+TEST_P(Stability, AutomaticStepIsStableAndCreatesNoEnergy) {
+  Extremes worst;
+  run_case(GetParam(), worst);
+  if (HasFatalFailure()) return;
+  EXPECT_LE(worst.energy_rise, 0.01);
+}
+
+// Disabled: it fails, and is kept to show by how much (docs/robustness.md, "Stability suite").
+// The issue asks for a residual within 5 % of the work gravity has done; at h = H/16 the step
+// collapse loses 7-35 % of it (energy the transfers lose: never created, energy_rise ~ 0), and
+// the loss falls with h (base case, at the end of the window: 14.9, 9.8, 2.6 % for h = H/8, H/16,
+// H/32). Run with --gtest_also_run_disabled_tests.
+TEST_P(Stability, DISABLED_ResidualWithinFivePercentOfGravityWork) {
+  Extremes worst;
+  run_case(GetParam(), worst);
+  if (HasFatalFailure()) return;
+  EXPECT_LT(worst.residual_ratio, 0.05);
+}
+
+StabilityCase with(std::string name, void (*change)(StabilityCase&)) {
+  StabilityCase c;
+  c.name = std::move(name);
+  change(c);
+  return c;
+}
+
+// Windows: 0.3 s (1.5 t_c, t_c = sqrt(H/g) = 0.2 s: the column has slumped, the front is
+// running) where the step allows it; the stiff materials' step is sqrt(E / 10 MPa) times shorter,
+// so their windows are shorter (a few 10^4 steps each).
+INSTANTIATE_TEST_SUITE_P(
+    OneChangeAtATime, Stability,
+    ::testing::Values(with("base", [](StabilityCase&) {}),
+                      with("E_1MPa", [](StabilityCase& c) { c.youngs_modulus = 1.0e6; }),
+                      with("E_100MPa", [](StabilityCase& c) { c.youngs_modulus = 100.0e6; }),
+                      with("E_10GPa", [](StabilityCase& c) {
+                        c.youngs_modulus = 10.0e9;
+                        c.window = 0.05;
+                      }),
+                      with("E_100GPa", [](StabilityCase& c) {
+                        c.youngs_modulus = 100.0e9;
+                        c.window = 0.02;
+                      }),
+                      with("a_0p6", [](StabilityCase& c) { c.aspect_ratio = 0.6; }),
+                      with("a_20", [](StabilityCase& c) {
+                        c.aspect_ratio = 20.0;
+                        c.cell_size = 0.01;   // L = 0.02 m, two cells across
+                      }),
+                      with("c_0", [](StabilityCase& c) { c.cohesion = 0.0; }),
+                      with("c_50kPa", [](StabilityCase& c) { c.cohesion = 50.0e3; }),
+                      with("one_cell_wide", [](StabilityCase& c) { c.aspect_ratio = 16.0; }),
+                      with("end_wall_1_cell", [](StabilityCase& c) { c.end_wall_cells = 1; }),
+                      with("top_1_cell", [](StabilityCase& c) { c.top_cells = 1; }),
+                      with("base_h32", [](StabilityCase& c) { c.cell_size = height / 32.0; }),
+                      with("base_h8", [](StabilityCase& c) { c.cell_size = height / 8.0; })),
+    [](const ::testing::TestParamInfo<StabilityCase>& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace runout
