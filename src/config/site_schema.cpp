@@ -230,7 +230,7 @@ std::vector<SiteKey> make_site_keys() {
                          "Multiplies every material's elastic moduli (E, hence K and G): below 1 the time step grows as 1/sqrt(scale) at the cost of larger elastic strains (docs/validation.md measures the error)."));
   keys.push_back(real<S>("solver.debug_time_step_s", second, closed(0, 1e3),
                          [](auto& s) -> auto& { return s.solver.debug_time_step; },
-                         "For debugging only: a forced time step instead of the automatic CFL step (0 = automatic). Beyond the CFL limit the run becomes unstable, and the guards stop it."));
+                         "For debugging only: a forced time step after release instead of the automatic CFL step (0 = automatic; the relaxation before release keeps its CFL step). Beyond the CFL limit the run becomes unstable, and the guards stop it."));
   keys.push_back(real<S>("solver.time_step_floor", dimensionless, open(0, 1),
                          [](auto& s) -> auto& { return s.solver.time_step_floor; },
                          "The run stops when the automatic time step falls below this fraction of its value at release (speeds out of bounds)."));

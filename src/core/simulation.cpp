@@ -112,8 +112,9 @@ void Simulation::assign_initial_stress() {
 
 double Simulation::time_step_estimate() const {
   // CFL on the p-wave speed plus the point speed (ARCHITECTURE.md, "Time step"), unless a step is
-  // forced for debugging (solver.debug_time_step_s).
-  if (scene_.config.solver.debug_time_step > 0.0) return scene_.config.solver.debug_time_step;
+  // forced for debugging (solver.debug_time_step_s): after release only, so that the run has a
+  // good state to fail from (the relaxation before it is quasi-static and keeps its CFL step).
+  if (recording_ && scene_.config.solver.debug_time_step > 0.0) return scene_.config.solver.debug_time_step;
   return cfl_ * grid_.geometry.cell_size / (wave_speed_ + max_speed_);
 }
 

@@ -73,13 +73,9 @@ TEST(UnstableRun, AForcedStepTenTimesTheAutomaticOneIsStoppedByAGuard) {
   EXPECT_LT(failure_time, end_time);
 }
 
-// Disabled: it fails, and is kept to show the gap (docs/robustness.md, "Stability suite"). The
-// forced step applies to the damped relaxation before release too (Simulation::time_step_estimate),
-// and any step unstable enough to be caught (5 times the automatic one or more on tiny_step; 4
-// times still runs to the end) blows up there, at t = 0 before release: the error leaves
-// form_initial_state, outside the run loop that writes the failed run's checkpoint, and there is
-// no state after release to write. OUT then holds run.log and frames/ only.
-TEST(UnstableRun, DISABLED_TheFailedRunsCheckpointHoldsTheLastGoodState) {
+// The forced step applies after release only (Simulation::time_step_estimate): the relaxation
+// keeps its CFL step, so the run fails from a good state, which its checkpoint must hold.
+TEST(UnstableRun, TheFailedRunsCheckpointHoldsTheLastGoodState) {
   ScratchFolder scratch("unstable_run_checkpoint");
   const fs::path output = scratch / "out";
   const ProcessResult result = run_with_forced_step(output, scratch.path());
