@@ -106,7 +106,8 @@ void Boundaries::fold(Grid& grid, double dt) {
       contact.along = along;
       for (int k = -GridGeometry::ghost; k <= GridGeometry::ghost; ++k) {
         const int node = node_at(grid_, state, k, along);
-        contact.nodes[k + GridGeometry::ghost] = {node, grid.mass[node], grid.momentum[node] + dt * grid.force[node]};
+        contact.nodes[k + GridGeometry::ghost] = {node, grid.mass[node], grid.momentum[node] + dt * grid.force[node],
+                                                  grid.momentum[node]};
       }
       step.contacts.push_back(contact);
     }
@@ -214,13 +215,21 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
     if (dt > 0.0) state.normal_force = total_push / dt;
     if (!record) continue;
     state.work += total_push * state.wall.normal_velocity;
-    // Kinetic energy the wall removed from the real material: its nodal velocities before the wall
-    // acted against those after.
+    // Energy the wall removed from the real material: minus the work of its impulse on each node,
+    // J = m v_after - (p + dt f), over the step's mean velocity (v_old + v_after) / 2, as the
+    // internal work takes the mean stress (trapezoidal). The kinetic energy before the wall minus
+    // after (0.5 |p + dt f|^2 / m - 0.5 m |v_after|^2, the impulse over (v_before + v_after) / 2)
+    // would also charge the gravity impulse dt f the wall takes back from material at rest on it,
+    // 0.5 (dt f)^2 / m a step, which the potential never gave (docs/robustness.md, "Stability
+    // suite": a standing column accrued 5 times the gravity work); with v_old both agree to first
+    // order for an impact and the account vanishes at rest.
     double removed = 0.0;
     for (const auto& contact : step.contacts) {
       for (const auto& node : contact.nodes) {
         if (node.mass <= 0.0) continue;
-        removed += 0.5 * (node.momentum.squaredNorm() / node.mass - node.mass * grid.velocity[node.node].squaredNorm());
+        const Vec2& v_after = grid.velocity[node.node];
+        const Vec2 impulse_taken = node.momentum - node.mass * v_after;
+        removed += 0.5 * impulse_taken.dot(node.old_momentum / node.mass + v_after);
       }
     }
     state.dissipated += removed;

@@ -23,7 +23,7 @@ struct WallState {
   int node_line = 0;             // grid index of the wall line along its axis
   bool active = true;
   double normal_force = 0.0;     // N per metre of width the material exerted on the wall, last step
-  double dissipated = 0.0;       // J per metre, kinetic energy the wall removed, cumulative
+  double dissipated = 0.0;       // J per metre, energy the wall removed (minus its work), cumulative
   double work = 0.0;             // J per metre, work a moving wall did on the material, cumulative
 };
 
@@ -57,7 +57,8 @@ class Boundaries {
   struct NodeBefore {
     int node = 0;
     double mass = 0.0;
-    Vec2 momentum = Vec2::Zero();   // p + dt f
+    Vec2 momentum = Vec2::Zero();       // p + dt f
+    Vec2 old_momentum = Vec2::Zero();   // p, before this step's force
   };
   struct Contact {
     int along = 0;

@@ -24,6 +24,7 @@
 
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
+#include "verification/core/lab_scene.hpp"
 
 namespace runout {
 namespace {
@@ -195,14 +196,44 @@ TEST_P(Stability, AutomaticStepIsStableAndCreatesNoEnergy) {
 
 // Disabled: it fails, and is kept to show by how much (docs/robustness.md, "Stability suite").
 // The issue asks for a residual within 5 % of the work gravity has done; at h = H/16 the step
-// collapse loses 7-35 % of it (energy the transfers lose: never created, energy_rise ~ 0), and
-// the loss falls with h (base case, at the end of the window: 14.9, 9.8, 2.6 % for h = H/8, H/16,
-// H/32). Run with --gtest_also_run_disabled_tests.
+// collapse loses 10-21 % of it to the transfers (never created: energy_rise ~ 0), and the loss
+// falls with h (base case: 23, 16, 7.6 % for h = H/8, H/16, H/32). It holds only where little
+// flows: c = 50 kPa (0.55 %) and E = 100 GPa's 0.02 s (2.8 %). Run with
+// --gtest_also_run_disabled_tests.
 TEST_P(Stability, DISABLED_ResidualWithinFivePercentOfGravityWork) {
   Extremes worst;
   run_case(GetParam(), worst);
   if (HasFatalFailure()) return;
   EXPECT_LT(worst.residual_ratio, 0.05);
+}
+
+// The walls' energy account (core/boundary.cpp) for material at rest on the base: an elastic block
+// standing on a frictional base (after the damped relaxation) is at rest, so the base removes no
+// energy and nothing is lost: the reference is zero. The account that charged the kinetic energy
+// before the wall minus after counted the impulse the base takes back every step from material
+// at rest on it, 0.5 (dt f)^2 / m on each base node, f there being the weight of the block above
+// the node (the stress's push on it), not the node's own: over these 2000 steps (dt = 8.2e-5 s)
+// it gave 0.70 J/m, 1.1e-2 of m g H / 2 = 63 J/m (measured before the change, 2026-12-13; the
+// standing c = 50 kPa column of the suite accrued 5 times its gravity work so). The tolerance,
+// 1e-5 of m g H / 2, leaves room for the block's residual elastic vibration (relaxation stops at
+// an out-of-balance force of 1e-3 of its weight) and is 1000 times below that old error.
+TEST(ContactAccount, MaterialAtRestOnTheBaseLosesNoEnergy) {
+  const double h = 0.025, width = 0.2, block_height = 0.2;
+  domain::Scene scene = testing::block_scene(testing::elastic_material(density, 10.0e6, poisson_ratio), h, 16, 12,
+                                             0.1, width, block_height);
+  scene.gravity = Vec2(0.0, -gravity);
+  scene.walls = {testing::contact_wall("base", 1, 0.0, +1, std::tan(30.0 * M_PI / 180.0))};
+  scene.config.solver.threads = 1;
+  core::Simulation simulation(scene);
+  simulation.form_initial_state();
+  for (int k = 0; k < 2000; ++k) simulation.step();
+  const double mass = density * width * block_height;
+  const double scale = mass * gravity * block_height / 2.0;
+  const core::Energies e = simulation.energies();
+  RecordProperty("contact_dissipation_over_mgH2", std::to_string(e.contact_dissipation / scale));
+  RecordProperty("residual_over_mgH2", std::to_string(e.residual / scale));
+  EXPECT_LT(std::abs(e.contact_dissipation), 1e-5 * scale);
+  EXPECT_LT(std::abs(e.residual), 1e-5 * scale);
 }
 
 StabilityCase with(std::string name, void (*change)(StabilityCase&)) {
