@@ -827,6 +827,18 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
     throw cell_error("must be <= the column height height_m = " + format_number(site.step.height) + " m");
   }
   check_problem_size(document, site, cell);
+  // C2009's weak layer is the material with the base's friction and cohesion: it needs one of the
+  // two, as any Mohr-Coulomb material does (material::validate refuses c = phi = 0).
+  if (site.base.model == BaseModel::weak_layer && site.base.friction_angle == 0.0 && site.base.layer_cohesion == 0.0) {
+    const Entry* where = document.find("base.layer_cohesion_kPa");
+    for (const char* path : {"base.friction_angle_deg", "base.model"}) {
+      if (!where) where = document.find(path);
+    }
+    throw ConfigError(where ? where->file : document.file, where ? where->line : 0, "base.layer_cohesion_kPa",
+                      about("and base.friction_angle_deg are both 0: the weak layer would have no strength; give "
+                            "it a friction angle or a cohesion",
+                            *schema::find_site_key("base.layer_cohesion_kPa")));
+  }
   if (site.step.domain_length > 0.0 && site.step.domain_length <= column_width) {
     const Entry* domain = document.find("step.domain_length_m");
     throw ConfigError(domain->file, domain->line, domain->path,
