@@ -2,8 +2,7 @@
 // --set overrides must make `runout check` and `runout run` stop with exit status 2 (main.cpp),
 // one message on stderr naming the file, the line and the key, nothing on stdout, and - for
 // `run` - no trace in the output folder. The expected file, line, key and message fragment of each
-// bad site were read off the files by hand (each opens with a comment saying what is wrong; the
-// same table, checked against config::ConfigError directly, is in tests/unit/config/).
+// bad site are in tests/unit/config/bad_sites_table.hpp (read off the files by hand).
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "unit/app/runout_process.hpp"
+#include "unit/config/bad_sites_table.hpp"
 
 namespace runout::app {
 namespace {
@@ -27,44 +27,8 @@ using testing::test_data;
 
 constexpr int exit_bad_input = 2;  // main.cpp: "2 bad input"
 
-struct BadSite {
-  std::string site;      // folder or .toml under tests/data/bad
-  std::string file;      // the file the message must name, relative to tests/data/bad
-  int line;              // 0 = the file as a whole (no ":LINE" in the message)
-  std::string key;       // "" = no single key (syntax errors, SITE itself)
-  std::string fragment;  // part of the message
-};
-
-const std::vector<BadSite> bad_sites = {
-    {"unknown_key_typo", "unknown_key_typo/site.toml", 6, "grid.cel_size_m", "unknown key; did you mean 'grid.cell_size_m'?"},
-    {"key_in_wrong_table", "key_in_wrong_table/site.toml", 7, "step.cell_size_m", "did you mean 'grid.cell_size_m'?"},
-    {"negative_density", "negative_density/materials/loose_sand.toml", 4, "material.density_kg_m3", "must be > 0 (got -1600)"},
-    {"friction_95.toml", "friction_95.toml", 6, "base.friction_angle_deg", "must be <= 89 (got 95)"},
-    {"missing_material", "missing_material/site.toml", 7, "step.material", "material 'granular_phi3' not found"},
-    {"comma_decimal", "comma_decimal/site.toml", 6, "", "A comma decimal?"},
-    {"zero_cell_size.toml", "zero_cell_size.toml", 5, "grid.cell_size_m", "must be > 0 (got 0)"},
-    {"unit_in_string", "unit_in_string/site.toml", 6, "step.height_m", "got the string \"0.6 m\""},
-    {"width_and_aspect", "width_and_aspect/site.toml", 8, "step.width_m", "give aspect_ratio or width_m, not both"},
-    {"unknown_table", "unknown_table/site.toml", 5, "grd", "unknown table [grd]; did you mean [grid]?"},
-    {"unknown_base_model", "unknown_base_model/site.toml", 6, "base.model", "did you mean \"coulomb\"?"},
-    {"fractional_points", "fractional_points/site.toml", 6, "grid.points_per_cell", "must be an integer (got 2.5)"},
-    {"duplicated_key", "duplicated_key/site.toml", 8, "", "defined twice"},
-    {"empty", "empty/site.toml", 0, "site.kind", "missing (required)"},
-    {"cell_larger_than_column", "cell_larger_than_column/site.toml", 10, "grid.cell_size_m", "must be <= the column width"},
-    {"density_and_unit_weight", "density_and_unit_weight/materials/double_weight.toml", 8, "material.unit_weight_kN_m3", "not both"},
-    {"residual_friction_above_initial", "residual_friction_above_initial/materials/hardening.toml", 11, "material.softening.residual_friction_angle_deg", "(got 40)"},
-    {"dilatancy_above_friction", "dilatancy_above_friction/materials/over_dilatant.toml", 8, "material.dilatancy_angle_deg", "(got 35)"},
-    {"friction_missing", "friction_missing/materials/frictionless.toml", 2, "material.friction_angle_deg", "missing (required for model \"mohr_coulomb\")"},
-    {"material_without_source", "material_without_source/materials/anonymous.toml", 2, "material.source", "missing (required)"},
-    {"softening_without_strain", "softening_without_strain/materials/softening_incomplete.toml", 10, "material.softening.plastic_strain", "missing (required when [material.softening] is present)"},
-    {"zero_end_time.toml", "zero_end_time.toml", 6, "solver.end_time_s", "must be > 0 (got 0)"},
-    {"quoted_boolean", "quoted_boolean/site.toml", 6, "solver.fbar", "remove the quotes: fbar = true"},
-    {"sample_beyond_frame", "sample_beyond_frame/site.toml", 6, "output.sample_interval_s", "must be <= output.frame_interval_s"},
-    {"percent_string", "percent_string/site.toml", 6, "solver.cfl", "write a percent as a fraction"},
-    {"material_table_in_site", "material_table_in_site/site.toml", 5, "material", "unknown table [material]"},
-    {"unquoted_string", "unquoted_string/site.toml", 6, "", "Text values need double quotes"},
-    {"no_site_toml", "no_site_toml", 0, "", "this folder holds no site.toml"},
-};
+using runout::testing::BadSite;
+const std::vector<BadSite>& bad_sites = runout::testing::bad_site_table;
 
 // Shown in test names and failure messages (instead of the struct's bytes).
 void PrintTo(const BadSite& bad, std::ostream* stream) { *stream << bad.site; }
