@@ -33,16 +33,11 @@ NodeBox NodeBox::united(const NodeBox& other) const {
 }
 
 void Grid::reset(const NodeBox& box) {
-#pragma omp parallel for schedule(static) if (worth_parallel(box.size()))
-  for (int j = box.j0; j <= box.j1; ++j) {
-    const int first = geometry.node(box.i0, j);
-    const int last = geometry.node(box.i1, j);
-    for (int node = first; node <= last; ++node) {
-      mass[node] = 0.0;
-      momentum[node] = Vec2::Zero();
-      force[node] = Vec2::Zero();
-    }
-  }
+  for_each_node(geometry, box, true, [&](int node) {
+    mass[node] = 0.0;
+    momentum[node] = Vec2::Zero();
+    force[node] = Vec2::Zero();
+  });
 }
 
 }  // namespace runout::core

@@ -43,6 +43,16 @@ struct NodeBox {
   NodeBox united(const NodeBox& other) const;
 };
 
+// Calls visit(node) for every node of `box`, row by row; over the rows in parallel when `parallel`
+// and the box is large (visit must then write only its own node; sums need parallel = false).
+template <class Visit>
+void for_each_node(const GridGeometry& geometry, const NodeBox& box, bool parallel, Visit&& visit) {
+#pragma omp parallel for schedule(static) if (parallel && worth_parallel(box.size()))
+  for (int j = box.j0; j <= box.j1; ++j) {
+    for (int node = geometry.node(box.i0, j); node <= geometry.node(box.i1, j); ++node) visit(node);
+  }
+}
+
 struct Grid {
   GridGeometry geometry;
   std::vector<double> mass;

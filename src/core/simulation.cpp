@@ -125,16 +125,12 @@ double Simulation::mass_floor() const {
 
 void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_of_balance) {
   const double floor = mass_floor();
-  const NodeBox& box = work_.bins.reach;
   const auto& geometry = grid_.geometry;
   std::vector<Vec2>& v = grid_.velocity;
-#pragma omp parallel for schedule(static) if (worth_parallel(box.size()))
-  for (int j = box.j0; j <= box.j1; ++j) {
-    for (int node = geometry.node(box.i0, j); node <= geometry.node(box.i1, j); ++node) {
-      const double m = grid_.mass[node];
-      v[node] = m > floor ? Vec2((grid_.momentum[node] + dt * grid_.force[node]) / m) : Vec2::Zero();
-    }
-  }
+  for_each_node(geometry, reset_box_, true, [&](int node) {
+    const double m = grid_.mass[node];
+    v[node] = m > floor ? Vec2((grid_.momentum[node] + dt * grid_.force[node]) / m) : Vec2::Zero();
+  });
   boundaries_.apply_wall_velocities(grid_, dt, recording_);
   if (!relaxing) return;
   // Relaxation: the unbalanced force is the undamped force as the walls leave it; local (Cundall)
@@ -142,21 +138,19 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
   const double alpha = scene_.config.initial.damping;
   double unbalanced = 0.0;
   double weight = 0.0;
-  for (int j = box.j0; j <= box.j1; ++j) {
-    for (int node = geometry.node(box.i0, j); node <= geometry.node(box.i1, j); ++node) {
-      const double m = grid_.mass[node];
-      if (m <= floor) continue;
-      const Vec2 v_old = grid_.momentum[node] / m;
-      const Vec2 force = m * (v[node] - v_old) / dt;
-      unbalanced += force.norm();
-      weight += m * gravity_.norm();
-      Vec2 damped = force;
-      for (int c = 0; c < 2; ++c) {
-        if (v_old[c] != 0.0) damped[c] -= alpha * std::abs(force[c]) * (v_old[c] > 0.0 ? 1.0 : -1.0);
-      }
-      v[node] = v_old + dt * damped / m;
+  for_each_node(geometry, reset_box_, false, [&](int node) {
+    const double m = grid_.mass[node];
+    if (m <= floor) return;
+    const Vec2 v_old = grid_.momentum[node] / m;
+    const Vec2 force = m * (v[node] - v_old) / dt;
+    unbalanced += force.norm();
+    weight += m * gravity_.norm();
+    Vec2 damped = force;
+    for (int c = 0; c < 2; ++c) {
+      if (v_old[c] != 0.0) damped[c] -= alpha * std::abs(force[c]) * (v_old[c] > 0.0 ? 1.0 : -1.0);
     }
-  }
+    v[node] = v_old + dt * damped / m;
+  });
   boundaries_.impose_wall_motion(grid_);
   if (out_of_balance) *out_of_balance = weight > 0.0 ? unbalanced / weight : 0.0;
 }
@@ -367,13 +361,8 @@ void Simulation::transfer_to_grid() {
 }
 
 void Simulation::update_grid(double dt, bool relaxing, double* out_of_balance) {
-  const auto& geometry = grid_.geometry;
   double grid_mass = 0.0;
-  for (int j = reset_box_.j0; j <= reset_box_.j1; ++j) {
-    for (int node = geometry.node(reset_box_.i0, j); node <= geometry.node(reset_box_.i1, j); ++node) {
-      grid_mass += grid_.mass[node];
-    }
-  }
+  for_each_node(grid_.geometry, reset_box_, false, [&](int node) { grid_mass += grid_.mass[node]; });
   grid_mass_error_ = std::abs(grid_mass - total_mass_) / total_mass_;
   boundaries_.fold(grid_, dt);
   compute_grid_velocities(dt, relaxing, out_of_balance);
@@ -387,13 +376,9 @@ TransferResult Simulation::transfer_to_points(double dt, bool relaxing) {
     kernels_.momentum_to_grid(points_, work_, apic_, grid_);
     boundaries_.fold_momentum(grid_);
     const double floor = mass_floor();
-    const auto& geometry = grid_.geometry;
-#pragma omp parallel for schedule(static) if (worth_parallel(reset_box_.size()))
-    for (int j = reset_box_.j0; j <= reset_box_.j1; ++j) {
-      for (int node = geometry.node(reset_box_.i0, j); node <= geometry.node(reset_box_.i1, j); ++node) {
-        grid_.velocity[node] = grid_.mass[node] > floor ? Vec2(grid_.momentum[node] / grid_.mass[node]) : Vec2::Zero();
-      }
-    }
+    for_each_node(grid_.geometry, reset_box_, true, [&](int node) {
+      grid_.velocity[node] = grid_.mass[node] > floor ? Vec2(grid_.momentum[node] / grid_.mass[node]) : Vec2::Zero();
+    });
     kernels_.velocity_gradient(grid_, points_, work_);
   }
   return transfer;

@@ -29,6 +29,20 @@ inline domain::Material mohr_coulomb_material(double density, double youngs_modu
   return material;
 }
 
+// C2009's granular material (phi = 30 deg) as a material file gives it to a step-collapse site:
+// rho = 1600 kg/m3, E = 10 MPa, nu = 0.3, c = 1 Pa, tension cut-off 1 Pa.
+inline config::MaterialConfig granular_phi30_config() {
+  config::MaterialConfig granular;
+  granular.name = "granular_phi30";
+  granular.density = 1600.0;
+  granular.youngs_modulus = 10.0e6;
+  granular.poisson_ratio = 0.3;
+  granular.cohesion = 1.0;
+  granular.friction_angle = 30.0 * M_PI / 180.0;
+  granular.tension_cutoff = 1.0;
+  return granular;
+}
+
 // A block [x0, x0 + width] x [0, height] of one material in a domain of n_cells_x x n_cells_z cells.
 inline domain::Scene block_scene(const domain::Material& material, double cell_size, int n_cells_x, int n_cells_z,
                                  double x0, double width, double height, int points_per_cell = 2) {

@@ -14,6 +14,7 @@
 
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
+#include "verification/core/lab_scene.hpp"
 
 namespace runout {
 namespace {
@@ -26,15 +27,7 @@ config::SiteConfig step_site(double cell_size) {
   site.step.domain_length = 1.2;
   site.grid.cell_size = cell_size;
   site.solver.end_time = 0.1;
-  config::MaterialConfig granular;
-  granular.name = "granular_phi30";
-  granular.density = 1600.0;
-  granular.youngs_modulus = 10.0e6;
-  granular.poisson_ratio = 0.3;
-  granular.cohesion = 1.0;
-  granular.friction_angle = 30.0 * M_PI / 180.0;
-  granular.tension_cutoff = 1.0;
-  site.materials = {granular};
+  site.materials = {testing::granular_phi30_config()};
   return site;
 }
 

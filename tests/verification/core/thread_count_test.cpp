@@ -9,6 +9,7 @@
 
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
+#include "verification/core/lab_scene.hpp"
 
 namespace runout {
 namespace {
@@ -24,15 +25,7 @@ config::SiteConfig collapse(int threads) {
   site.step.domain_length = 0.8;
   site.grid.cell_size = 0.008;
   site.solver.threads = threads;
-  config::MaterialConfig sand;
-  sand.name = "sand";
-  sand.density = 1600.0;
-  sand.youngs_modulus = 10.0e6;
-  sand.poisson_ratio = 0.3;
-  sand.cohesion = 1.0;
-  sand.friction_angle = 30.0 * M_PI / 180.0;
-  sand.tension_cutoff = 1.0;
-  site.materials = {sand};
+  site.materials = {testing::granular_phi30_config()};
   return site;
 }
 
