@@ -31,4 +31,4 @@ file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(runout ${app_sources})
 target_compile_options(runout PRIVATE ${RUNOUT_COMMON_WARNINGS})
 target_link_libraries(runout PRIVATE runout_io runout_metrics runout_core runout_porepressure
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      CLI11::CLI11 nlohmann_json::nlohmann_json MPI::MPI_C)  # MPI: `runout study` over ranks

@@ -17,6 +17,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool overwrite = false;
   bool quiet = false;
+  bool print_summary = true;  // the summary on stdout and the hint after an interrupt
   std::string command_line;
 };
 
@@ -25,7 +26,17 @@ struct CheckOptions {
   std::vector<std::string> overrides;
 };
 
+struct StudyOptions {
+  std::string study;                    // the study file
+  std::string output;                   // OUT (default out/<study name>)
+  std::vector<std::string> groups;      // only these groups (default: all)
+  std::vector<std::string> overrides;   // applied to every case, after the case's own
+  bool list = false;                    // print the plan (cases, ranks, costs, state), run nothing
+  std::string command_line;
+};
+
 int run_site(const RunOptions& options);
+int run_study(const StudyOptions& options);
 int check_site(const CheckOptions& options);
 
 std::string version_text();

@@ -4,6 +4,8 @@
 //   runout run sites/step_collapse --set step.aspect_ratio=10 --set grid.cell_size_m=0.01
 //   runout run sites/step_collapse --resume out/step    # continue an interrupted run (docs/checkpoint.md)
 //   runout check sites/step_collapse                    # validate and say what would run
+//   runout study sites/step_collapse/validation.toml    # every case of a study (resumable;
+//                                                       # parallel under mpirun -n N)
 //
 // Exit status: 0 done; 2 bad input (file, line, key and what is allowed are printed; nothing is
 // written); 3 the simulation could not go on (the reason is printed and logged); 130 interrupted
@@ -41,6 +43,15 @@ int main(int argc, char** argv) {
   check_command->add_option("SITE", check.site, "Site folder (holding site.toml) or a .toml file")->required();
   check_command->add_option("--set", check.overrides, "Override a site key: KEY=VALUE")->take_all();
 
+  StudyOptions study;
+  auto* study_command = cli.add_subcommand(
+      "study", "Run every case of a study file (resumable; parallel under mpirun) and tabulate them");
+  study_command->add_option("STUDY", study.study, "Study file (.toml): a site and the groups of cases")->required();
+  study_command->add_option("-o,--output", study.output, "Output folder (default: out/<study name>)");
+  study_command->add_option("--group", study.groups, "Run only this group (repeatable)")->take_all();
+  study_command->add_option("--set", study.overrides, "Override a site key in every case: KEY=VALUE")->take_all();
+  study_command->add_flag("--list", study.list, "Print the cases, their ranks, costs and state; run nothing");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -48,7 +59,9 @@ int main(int argc, char** argv) {
     return status == 0 ? 0 : 2;
   }
   run.command_line = join_arguments(argc, argv);
+  study.command_line = run.command_line;
   if (*run_command) return run_site(run);
   if (*check_command) return check_site(check);
+  if (*study_command) return run_study(study);
   return 2;
 }

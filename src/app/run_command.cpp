@@ -374,9 +374,9 @@ int run(const RunOptions& options) {
   if (output.summary_png) outputs.write_summary_figure(simulation, recorder, summary);
   const std::string text = summary_text(summary, wall_time);
   outputs.log(text);
-  std::cout << "runout: " << site.name << " -> " << folder.string() << "\n" << text;
+  if (options.print_summary) std::cout << "runout: " << site.name << " -> " << folder.string() << "\n" << text;
   if (status == exit_simulation_failed) std::cerr << "error: " << stop_reason << "\n";
-  if (status == exit_interrupted && !options.quiet) {
+  if (status == exit_interrupted && options.print_summary && !options.quiet) {
     std::cerr << "interrupted: continue with  runout run " << options.site << " --resume " << folder.string()
               << "  (and the same --set options)\n";
   }

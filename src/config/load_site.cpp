@@ -12,6 +12,7 @@
 
 #include "config/site_config.hpp"
 #include "config/site_schema.hpp"
+#include "config/toml_file.hpp"
 
 namespace runout::config {
 namespace {
@@ -854,6 +855,8 @@ bool step_collapse_supports(ConstitutiveKind model) {
 }
 
 }  // namespace
+
+toml::value read_toml_file(const fs::path& file) { return read_toml(file); }
 
 SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::string>& overrides) {
   // Overrides are checked first: a typo in --set is reported whatever the files say.

@@ -1,0 +1,388 @@
+// `runout study STUDY.toml -o OUT`: every case of a study file (config/study_file.hpp), one
+// `runout run` each into OUT/cases/<id>/, then OUT/cases.csv and OUT/cases.md, one row a case.
+//
+// Resumable: a case whose metrics.json exists for the same configuration (config hash) and that
+// was not interrupted is done and skipped; one with a checkpoint of an interrupted or killed run
+// is resumed from it (docs/checkpoint.md); any other is run afresh. So the same command after a
+// Ctrl-C, a crash or a changed study goes on where it stopped and reruns only what changed.
+//
+// Parallel over MPI ranks (ARCHITECTURE.md, "Scale"): `mpirun -n N runout study ...` gives each
+// rank a fixed share of the cases, balanced by their estimated cost (point-updates), the longest
+// first; the ranks share nothing but the file system and a barrier before rank 0 writes the
+// tables. Without a launcher runout does not start MPI and runs every case itself.
+#include <mpi.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <numeric>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/errors.hpp"
+#include "config/site_config.hpp"
+#include "config/study_file.hpp"
+#include "core/simulation.hpp"
+#include "domain/scene.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+
+namespace runout::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// MPI only when a launcher started this process (mpirun/srun set these), so that a plain
+// `runout study` needs no MPI run time set up.
+bool launched_by_mpi() {
+  for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"}) {
+    if (std::getenv(variable) != nullptr) return true;
+  }
+  return false;
+}
+
+class Ranks {
+ public:
+  Ranks() {
+    if (!launched_by_mpi()) return;
+    MPI_Init(nullptr, nullptr);
+    active_ = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~Ranks() {
+    if (active_) MPI_Finalize();
+  }
+  Ranks(const Ranks&) = delete;
+  Ranks& operator=(const Ranks&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  void barrier() const {
+    if (active_) MPI_Barrier(MPI_COMM_WORLD);
+  }
+  // The largest of every rank's value (the study's exit status).
+  int max(int value) const {
+    int result = value;
+    if (active_) MPI_Allreduce(&value, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return result;
+  }
+  // A rank that cannot go on stops them all rather than leave the others at the barrier.
+  [[noreturn]] void abort(int status) const {
+    if (active_) MPI_Abort(MPI_COMM_WORLD, status);
+    std::exit(status);
+  }
+
+ private:
+  bool active_ = false;
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+struct PlannedCase {
+  config::StudyCase study_case;
+  std::vector<std::string> overrides;  // the case's, then the command line's
+  std::string config_hash;
+  double cost = 0.0;                   // estimated point-updates to the end time
+  int rank = 0;
+};
+
+enum class CaseState { done, resumable, fresh };
+
+CaseState state_of(const fs::path& folder, const std::string& config_hash) {
+  const fs::path metrics = folder / "metrics.json";
+  if (fs::exists(metrics)) {
+    try {
+      std::ifstream in(metrics);
+      const nlohmann::json json = nlohmann::json::parse(in);
+      if (json.at("provenance").at("config_hash") == config_hash && json.at("stop_reason") != "interrupted") {
+        return CaseState::done;
+      }
+    } catch (const std::exception&) {
+      // unreadable metrics: the case is run again
+    }
+  }
+  const fs::path checkpoint = folder / "checkpoint.h5";
+  if (fs::exists(checkpoint)) {
+    try {
+      const io::Checkpoint saved = io::read_checkpoint(checkpoint);
+      if (saved.provenance.config_hash == config_hash &&
+          (saved.status == io::RunStatus::running || saved.status == io::RunStatus::interrupted)) {
+        return CaseState::resumable;
+      }
+    } catch (const io::CheckpointError&) {
+      // damaged: run afresh
+    }
+  }
+  return CaseState::fresh;
+}
+
+// CPU time of this process so far (user + system, every thread), s: beside the wall time, the cost
+// of a case on a machine that other work shares.
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+// OUT/cases/<id>/study_case.json: what the case cost in this study (a resumed case: this part).
+void record_costs(const fs::path& case_folder, double wall_seconds, double cpu, int rank, bool resumed) {
+  if (!fs::is_directory(case_folder)) return;  // the run stopped before it wrote anything
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
+  nlohmann::json json = {{"wall_time_s", wall_seconds}, {"cpu_time_s", cpu}, {"rank", rank}, {"host", host},
+                         {"resumed", resumed}};
+  io::write_text_atomically(case_folder / "study_case.json", json.dump(2) + "\n");
+}
+
+// Cases validated and costed before anything is written: a bad case stops the study (status 2)
+// with the case named, and OUT untouched.
+std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptions& options) {
+  std::vector<PlannedCase> planned;
+  for (const auto& study_case : study.cases) {
+    if (!options.groups.empty() &&
+        std::find(options.groups.begin(), options.groups.end(), study_case.group) == options.groups.end()) {
+      continue;
+    }
+    PlannedCase entry{study_case, study_case.overrides, "", 0.0, 0};
+    entry.overrides.insert(entry.overrides.end(), options.overrides.begin(), options.overrides.end());
+    try {
+      const config::SiteConfig site = config::load_site(study.site, entry.overrides);
+      const domain::Scene scene = domain::build_scene(site);
+      const core::Simulation simulation(scene);
+      entry.config_hash = site.config_hash;
+      entry.cost = std::ceil(site.solver.end_time / simulation.time_step_estimate()) *
+                   static_cast<double>(simulation.points().size());
+    } catch (const config::ConfigError& error) {
+      throw InputError("study " + study.file.string() + ", case " + study_case.id + ": " + error.what());
+    } catch (const std::exception& error) {
+      throw InputError("study " + study.file.string() + ", case " + study_case.id + ": " + error.what());
+    }
+    planned.push_back(std::move(entry));
+  }
+  for (const auto& group : options.groups) {
+    const bool known = std::any_of(study.cases.begin(), study.cases.end(),
+                                   [&](const config::StudyCase& c) { return c.group == group; });
+    if (!known) {
+      std::string names;
+      for (const auto& c : study.cases) {
+        if (names.find(" " + c.group + ",") == std::string::npos) names += " " + c.group + ",";
+      }
+      names.pop_back();
+      throw InputError("study " + study.file.string() + " has no group '" + group + "'; its groups:" + names);
+    }
+  }
+  return planned;
+}
+
+// Longest processing time first: each case, costliest first, to the rank with the least work so
+// far (ties to the lower rank). Every rank computes the same assignment from the same list.
+void assign_ranks(std::vector<PlannedCase>& cases, int n_ranks) {
+  std::vector<std::size_t> order(cases.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cases[a].cost > cases[b].cost; });
+  std::vector<double> load(static_cast<std::size_t>(n_ranks), 0.0);
+  for (std::size_t index : order) {
+    const auto least = std::min_element(load.begin(), load.end()) - load.begin();
+    cases[index].rank = static_cast<int>(least);
+    load[static_cast<std::size_t>(least)] += cases[index].cost;
+  }
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string joined(const std::vector<std::string>& words, const std::string& separator) {
+  std::string out;
+  for (const auto& word : words) out += (out.empty() ? "" : separator) + word;
+  return out;
+}
+
+// The columns of cases.csv taken from each case's metrics.json (dotted: nested keys).
+const std::vector<std::string> metric_columns = {
+    "aspect_ratio", "H_ini_m", "L_ini_m", "L_fin_m", "delta_L_m", "H_fin_m", "H_fin_back_wall_m", "t_fin_s", "t_c_s",
+    "normalised.delta_L_over_L_ini", "normalised.H_fin_over_L_ini", "normalised.t_fin_over_sqrt_L_ini_over_g",
+    "volume_relative_change", "mass_relative_change", "n_points", "n_cells", "n_steps", "cell_size_m", "end_time_s",
+    "wall_time_s", "performance.threads"};
+
+std::string metric_text(const nlohmann::json& metrics, const std::string& dotted) {
+  const nlohmann::json* node = &metrics;
+  std::istringstream parts(dotted);
+  for (std::string part; std::getline(parts, part, '.');) {
+    if (!node->is_object() || !node->contains(part)) return "";
+    node = &node->at(part);
+  }
+  if (node->is_number_integer()) return std::to_string(node->get<long long>());
+  if (node->is_number()) {
+    std::ostringstream number;
+    number << std::setprecision(10) << node->get<double>();
+    return number.str();
+  }
+  if (node->is_null()) return "";  // e.g. t_fin of a front that never stopped
+  return node->dump();
+}
+
+// OUT/cases.csv and OUT/cases.md from what the cases' folders hold now.
+void write_tables(const fs::path& folder, const std::vector<PlannedCase>& cases) {
+  std::ostringstream csv;
+  std::ostringstream markdown;
+  csv << "case,group,label,status,stop_reason," << joined(metric_columns, ",") << ",cpu_time_s,overrides\n";
+  markdown << "| case | status | a | delta_L (m) | H_fin (m) | t_fin (s) | volume change | points | steps | wall (s) |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& entry : cases) {
+    const fs::path case_folder = folder / "cases" / entry.study_case.id;
+    std::string status = "not run";
+    std::string stop_reason;
+    nlohmann::json metrics = nlohmann::json::object();
+    try {
+      std::ifstream in(case_folder / "metrics.json");
+      if (in) {
+        metrics = nlohmann::json::parse(in);
+        stop_reason = metrics.value("stop_reason", "");
+        const bool same = metrics.at("provenance").at("config_hash") == entry.config_hash;
+        status = !same ? "stale" : stop_reason == "interrupted"              ? "interrupted"
+                               : stop_reason.rfind("simulation failed", 0) == 0 ? "failed"
+                                                                                : "finished";
+      }
+    } catch (const std::exception&) {
+      status = "unreadable";
+    }
+    csv << csv_field(entry.study_case.id) << "," << csv_field(entry.study_case.group) << ","
+        << csv_field(entry.study_case.label) << "," << status << "," << csv_field(stop_reason);
+    for (const auto& column : metric_columns) csv << "," << csv_field(metric_text(metrics, column));
+    std::string cpu;
+    try {
+      std::ifstream in(case_folder / "study_case.json");
+      if (in) cpu = metric_text(nlohmann::json::parse(in), "cpu_time_s");
+    } catch (const std::exception&) {
+      cpu.clear();
+    }
+    csv << "," << cpu << "," << csv_field(joined(entry.overrides, ";")) << "\n";
+    markdown << "| " << entry.study_case.id << " | " << status << " | " << metric_text(metrics, "aspect_ratio") << " | "
+             << metric_text(metrics, "delta_L_m") << " | " << metric_text(metrics, "H_fin_m") << " | "
+             << metric_text(metrics, "t_fin_s") << " | " << metric_text(metrics, "volume_relative_change") << " | "
+             << metric_text(metrics, "n_points") << " | " << metric_text(metrics, "n_steps") << " | "
+             << metric_text(metrics, "wall_time_s") << " |\n";
+  }
+  io::write_text_atomically(folder / "cases.csv", csv.str());
+  io::write_text_atomically(folder / "cases.md", markdown.str());
+}
+
+const char* state_name(CaseState state) {
+  switch (state) {
+    case CaseState::done:
+      return "done";
+    case CaseState::resumable:
+      return "to resume";
+    default:
+      return "to run";
+  }
+}
+
+void print_plan(const config::StudyConfig& study, const std::vector<PlannedCase>& cases, const fs::path& folder) {
+  double total = 0.0;
+  for (const auto& entry : cases) total += entry.cost;
+  std::cout << "study " << study.name << " (" << study.file.string() << "), site " << study.site.string() << ", "
+            << cases.size() << " cases, at most " << std::setprecision(3) << total
+            << " point-updates in all (runs stop earlier once at rest)\n";
+  for (const auto& entry : cases) {
+    std::cout << "  " << entry.study_case.id << "  rank " << entry.rank << "  " << std::setprecision(3) << entry.cost
+              << " point-updates  " << state_name(state_of(folder / "cases" / entry.study_case.id, entry.config_hash))
+              << "  " << joined(entry.overrides, " ") << "\n";
+  }
+}
+
+int study(const StudyOptions& options, const Ranks& ranks) {
+  const config::StudyConfig study = config::load_study(options.study);
+  std::vector<PlannedCase> cases = plan(study, options);
+  assign_ranks(cases, ranks.size());
+  const fs::path folder = options.output.empty() ? fs::path("out") / study.name : fs::path(options.output);
+  if (fs::exists(folder) && !fs::is_directory(folder)) {
+    throw InputError("output " + folder.string() + " exists and is not a folder");
+  }
+  if (options.list) {
+    if (ranks.rank() == 0) print_plan(study, cases, folder);
+    return exit_ok;
+  }
+  if (ranks.rank() == 0) fs::create_directories(folder / "cases");
+  ranks.barrier();
+
+  int status = exit_ok;
+  std::size_t position = 0;
+  const std::size_t mine = static_cast<std::size_t>(
+      std::count_if(cases.begin(), cases.end(), [&](const PlannedCase& c) { return c.rank == ranks.rank(); }));
+  for (const auto& entry : cases) {
+    if (entry.rank != ranks.rank()) continue;
+    ++position;
+    const fs::path case_folder = folder / "cases" / entry.study_case.id;
+    const CaseState state = state_of(case_folder, entry.config_hash);
+    std::ostringstream line;
+    line << "[rank " << ranks.rank() << ", " << position << "/" << mine << "] " << entry.study_case.id << ": ";
+    if (state == CaseState::done) {
+      std::cout << line.str() << "done earlier, kept\n" << std::flush;
+      continue;
+    }
+    RunOptions run;
+    run.site = study.site.string();
+    run.overrides = entry.overrides;
+    run.quiet = true;
+    run.print_summary = false;
+    run.command_line = options.command_line + " [case " + entry.study_case.id + "]";
+    if (state == CaseState::resumable) {
+      run.resume = case_folder.string();
+    } else {
+      run.output = case_folder.string();
+      run.overwrite = true;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpu_seconds();
+    const int case_status = run_site(run);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    record_costs(case_folder, seconds, cpu_seconds() - cpu_start, ranks.rank(), state == CaseState::resumable);
+    line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
+         << std::setprecision(3) << seconds << " s";
+    std::cout << line.str() << "\n" << std::flush;
+    if (case_status == exit_interrupted) {
+      status = exit_interrupted;
+      break;
+    }
+    if (case_status != exit_ok) status = std::max(status, exit_simulation_failed);
+  }
+  status = ranks.max(status);
+  if (ranks.rank() == 0) {
+    write_tables(folder, cases);
+    std::cout << "runout study " << study.name << ": " << cases.size() << " cases -> " << (folder / "cases.csv").string()
+              << ", " << (folder / "cases.md").string() << "\n";
+    if (status == exit_interrupted) {
+      std::cout << "interrupted: the same command continues where it stopped\n";
+    } else if (status != exit_ok) {
+      std::cout << "some cases failed (status column of cases.csv; their run.log says why)\n";
+    }
+  }
+  return status;
+}
+
+}  // namespace
+
+int run_study(const StudyOptions& options) {
+  const Ranks ranks;
+  const int status = guarded([&] { return study(options, ranks); });
+  if (ranks.size() > 1 && status != exit_ok && status != exit_simulation_failed && status != exit_interrupted) {
+    ranks.abort(status);
+  }
+  return status;
+}
+
+}  // namespace runout::app
