@@ -8,8 +8,8 @@
 //
 // Parallel over MPI ranks (ARCHITECTURE.md, "Scale"): `mpirun -n N runout study ...` gives each
 // rank a fixed share of the cases, balanced by their estimated cost (point-updates), the longest
-// first; the ranks share nothing but the file system and a barrier before rank 0 writes the
-// tables. Without a launcher runout does not start MPI and runs every case itself.
+// first (each rank then runs its share cheapest first); the ranks share nothing but the file
+// system and a barrier before rank 0 writes the tables. Without a launcher runout does not start MPI and runs every case itself.
 #include <mpi.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -321,15 +321,19 @@ int study(const StudyOptions& options, const Ranks& ranks) {
 
   int status = exit_ok;
   std::size_t position = 0;
-  const std::size_t mine = static_cast<std::size_t>(
-      std::count_if(cases.begin(), cases.end(), [&](const PlannedCase& c) { return c.rank == ranks.rank(); }));
+  // The cheapest first, so that the first results come early; the costliest run last.
+  std::vector<const PlannedCase*> queue;
   for (const auto& entry : cases) {
-    if (entry.rank != ranks.rank()) continue;
+    if (entry.rank == ranks.rank()) queue.push_back(&entry);
+  }
+  std::stable_sort(queue.begin(), queue.end(), [](const PlannedCase* a, const PlannedCase* b) { return a->cost < b->cost; });
+  for (const PlannedCase* next : queue) {
+    const PlannedCase& entry = *next;
     ++position;
     const fs::path case_folder = folder / "cases" / entry.study_case.id;
     const CaseState state = state_of(case_folder, entry.config_hash);
     std::ostringstream line;
-    line << "[rank " << ranks.rank() << ", " << position << "/" << mine << "] " << entry.study_case.id << ": ";
+    line << "[rank " << ranks.rank() << ", " << position << "/" << queue.size() << "] " << entry.study_case.id << ": ";
     if (state == CaseState::done) {
       std::cout << line.str() << "done earlier, kept\n" << std::flush;
       continue;
