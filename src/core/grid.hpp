@@ -29,6 +29,11 @@ struct GridGeometry {
   int n_cells() const { return n_cells_x * n_cells_z; }
   // The cell holding position x (may lie outside [0, n_cells) when x is outside the domain).
   int cell_of(const Vec2& x) const;
+  // x kept on the domain's lower and left edges, the rigid base and back wall of the step scene.
+  // The walls hold the nodes (no velocity into a wall), but a point's velocity interpolated from
+  // nodes above can still point into the base (B-splines reach two nodes up) and carry it a
+  // round-off distance through it (1e-8 m seen): impenetrable walls stop it there.
+  Vec2 kept_off_walls(const Vec2& x) const { return x.cwiseMax(origin); }
   bool inside(const Vec2& x) const {
     const Vec2 local = (x - origin) / cell_size;
     return local.x() >= 0.0 && local.y() >= 0.0 && local.x() < n_cells_x && local.y() < n_cells_z;

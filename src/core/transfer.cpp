@@ -135,7 +135,7 @@ TransferResult grid_to_points(const Grid& grid, double dt, bool apic, bool with_
     work.v_next[p] = v;
     work.C_next[p] = apic ? (Shape::is_linear ? L : Mat2(inertia_inverse * B)) : Mat2::Zero();
     if (with_gradient) work.velocity_gradient[p] = L;
-    work.x_next[p] = points.x[p] + dt * v;
+    work.x_next[p] = grid.geometry.kept_off_walls(points.x[p] + dt * v);
     max_speed_squared = std::max(max_speed_squared, v.squaredNorm());
   }
   return {std::sqrt(max_speed_squared)};
