@@ -2,7 +2,7 @@
 // `runout run` each into OUT/cases/<id>/, then OUT/cases.csv and OUT/cases.md, one row a case.
 //
 // Resumable: a case whose metrics.json exists for the same configuration (config hash) and that
-// was not interrupted is done and skipped; one with a checkpoint of an interrupted or killed run
+// finished (or failed, by this same revision of runout) is done and skipped; one with a checkpoint of an interrupted or killed run
 // is resumed from it (docs/checkpoint.md); any other is run afresh. So the same command after a
 // Ctrl-C, a crash or a changed study goes on where it stopped and reruns only what changed.
 //
@@ -102,7 +102,12 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash) {
     try {
       std::ifstream in(metrics);
       const nlohmann::json json = nlohmann::json::parse(in);
-      if (json.at("provenance").at("config_hash") == config_hash && json.at("stop_reason") != "interrupted") {
+      const auto& provenance = json.at("provenance");
+      const std::string stop_reason = json.at("stop_reason");
+      // A failed case is kept only while the same runout would fail it again.
+      const bool failed = stop_reason.rfind("simulation failed", 0) == 0;
+      if (provenance.at("config_hash") == config_hash && stop_reason != "interrupted" &&
+          (!failed || provenance.at("git_revision") == RUNOUT_GIT_REVISION)) {
         return CaseState::done;
       }
     } catch (const std::exception&) {
