@@ -31,12 +31,21 @@ config::SiteConfig step_site(double cell_size) {
   return site;
 }
 
+// Each point's plastic strain at release, by the point's seeding number (the solver reorders
+// the point arrays for locality, so array positions do not name points across steps).
+std::vector<double> plastic_strain_by_id(const core::Points& points) {
+  std::vector<double> strain(points.size());
+  for (std::size_t p = 0; p < points.size(); ++p) strain[points.id[p]] = points.eps_p[p];
+  return strain;
+}
+
 // Angle to the horizontal, in degrees, of the principal axis of the points above the 95th
 // percentile of the plastic strain accumulated since release (a total least-squares line,
 // insensitive to which axis is "x"); the K0 relaxation with the gate closed is not the collapse.
+// eps_p_at_release is indexed by point id (plastic_strain_by_id).
 double failure_plane_angle(const core::Points& points, const std::vector<double>& eps_p_at_release) {
   std::vector<double> strain(points.size());
-  for (std::size_t p = 0; p < points.size(); ++p) strain[p] = points.eps_p[p] - eps_p_at_release[p];
+  for (std::size_t p = 0; p < points.size(); ++p) strain[p] = points.eps_p[p] - eps_p_at_release[points.id[p]];
   std::vector<double> sorted = strain;
   std::sort(sorted.begin(), sorted.end());
   const double threshold = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
@@ -75,7 +84,7 @@ TEST_P(StepCollapseEarly, DISABLED_FailurePlaneIsRankine) {
   core::Simulation simulation(scene);
   const std::size_t n_points = simulation.points().size();
   simulation.form_initial_state();
-  const std::vector<double> eps_p_at_release = simulation.points().eps_p;
+  const std::vector<double> eps_p_at_release = plastic_strain_by_id(simulation.points());
   while (simulation.time() < 0.1) simulation.step();
   EXPECT_EQ(simulation.points().size(), n_points);
   const double phi = 30.0;
