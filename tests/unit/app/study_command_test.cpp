@@ -1,0 +1,161 @@
+// `runout study` through the built executable, on tests/data/sites/tiny_step (128 points, well
+// under a second a case):
+// - every case's numbers equal those of the same `runout run ... --set ...` in its own process
+//   (the independent path: no study code), bit for bit, and cases.csv lists them;
+// - the same command again keeps every finished case and changes no file;
+// - a study interrupted in a case (SIGINT) exits 130, and the same command resumes that case from
+//   its checkpoint and ends with the uninterrupted study's numbers;
+// - a bad study file, a case whose overrides the site rejects, or an unknown --group: status 2,
+//   a message naming the file and line or the case, and nothing written.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "unit/app/runout_process.hpp"
+
+namespace runout::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::read_whole_file;
+using testing::run_runout;
+using testing::ScratchFolder;
+using testing::snapshot;
+using testing::test_data;
+using testing::write_whole_file;
+
+std::string study_text() {
+  return "[study]\n"
+         "name = \"tiny\"\n"
+         "site = \"" + test_data("sites/tiny_step").string() + "\"\n"
+         "\n"
+         "[[group]]\n"
+         "name = \"friction\"\n"
+         "set = [\"output.vtk=false\"]\n"
+         "labels = [\"phi25\", \"phi40\"]\n"
+         "[group.zip]\n"
+         "\"material.friction_angle_deg\" = [25.0, 40.0]\n"
+         "\n"
+         "[[group]]\n"
+         "name = \"size\"\n"
+         "set = [\"output.vtk=false\", \"output.checkpoint_interval_s=0.01\"]\n"
+         "[group.cross]\n"
+         "\"grid.cell_size_m\" = [0.1, 0.05]\n";
+}
+
+// The cases and the --set options each stands for, as the study file above defines them.
+const std::vector<std::pair<std::string, std::vector<std::string>>> expected_cases = {
+    {"friction_phi25", {"output.vtk=false", "material.friction_angle_deg=25"}},
+    {"friction_phi40", {"output.vtk=false", "material.friction_angle_deg=40"}},
+    {"size_1", {"output.vtk=false", "output.checkpoint_interval_s=0.01", "grid.cell_size_m=0.1"}},
+    {"size_2", {"output.vtk=false", "output.checkpoint_interval_s=0.01", "grid.cell_size_m=0.05"}},
+};
+
+json numbers_of(const fs::path& run) {
+  json metrics = json::parse(read_whole_file(run / "metrics.json"));
+  metrics.erase("wall_time_s");
+  metrics.erase("provenance");
+  metrics.erase("performance");
+  return metrics;
+}
+
+std::vector<std::string> csv_lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(Study, EveryCaseEqualsItsOwnRunAndASecondCallKeepsThem) {
+  ScratchFolder scratch("study");
+  write_whole_file(scratch / "tiny.toml", study_text());
+  const auto result = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string()}, scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  for (const auto& [id, overrides] : expected_cases) {
+    std::vector<std::string> arguments = {"run", test_data("sites/tiny_step").string(), "-q", "-o", (scratch / id).string()};
+    for (const auto& override : overrides) arguments.insert(arguments.end(), {"--set", override});
+    const auto alone = run_runout(arguments, scratch.path());
+    ASSERT_EQ(alone.exit_status, 0) << alone.err;
+    EXPECT_EQ(numbers_of(scratch / "out" / "cases" / id), numbers_of(scratch / id)) << id;
+  }
+  // cases.csv: a header and one finished row a case, in the study's order.
+  const auto lines = csv_lines(scratch / "out" / "cases.csv");
+  ASSERT_EQ(lines.size(), expected_cases.size() + 1);
+  for (std::size_t k = 0; k < expected_cases.size(); ++k) {
+    EXPECT_EQ(lines[k + 1].rfind(expected_cases[k].first + ",", 0), 0u) << lines[k + 1];
+    EXPECT_NE(lines[k + 1].find(",finished,"), std::string::npos) << lines[k + 1];
+  }
+  const auto before = snapshot(scratch / "out");
+  const auto again = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string()}, scratch.path());
+  EXPECT_EQ(again.exit_status, 0) << again.err;
+  EXPECT_NE(again.out.find("size_2: done earlier, kept"), std::string::npos) << again.out;
+  EXPECT_TRUE(snapshot(scratch / "out") == before) << "a second call changed files";
+}
+
+TEST(Study, AnInterruptedStudyResumesToTheSameNumbers) {
+  ScratchFolder scratch("study_resume");
+  write_whole_file(scratch / "tiny.toml", study_text());
+  const auto whole = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "whole").string(),
+                                 "--group", "size"}, scratch.path());
+  ASSERT_EQ(whole.exit_status, 0) << whole.err;
+  // SIGINT after step 150 of the first case run (size_1, the cheaper: the coarse grid), after its
+  // checkpoint at t = 0.01 s.
+  ::setenv("RUNOUT_DEBUG_SIGINT_AT_STEP", "150", 1);
+  const auto interrupted = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "cut").string(),
+                                       "--group", "size"}, scratch.path());
+  ::unsetenv("RUNOUT_DEBUG_SIGINT_AT_STEP");
+  ASSERT_EQ(interrupted.exit_status, 130) << interrupted.out << interrupted.err;
+  EXPECT_FALSE(fs::exists(scratch / "cut" / "cases" / "size_2")) << "the study went on after the interrupt";
+  const auto resumed = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "cut").string(),
+                                   "--group", "size"}, scratch.path());
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("size_1: resumed"), std::string::npos) << resumed.out;
+  for (const char* id : {"size_1", "size_2"}) {
+    EXPECT_EQ(numbers_of(scratch / "whole" / "cases" / id), numbers_of(scratch / "cut" / "cases" / id)) << id;
+  }
+}
+
+struct BadStudy {
+  std::string name;
+  std::string text;           // the study file
+  std::vector<std::string> extra;  // command-line options
+  std::string expected;       // a piece of the message
+};
+
+TEST(Study, BadStudiesAreRefusedWithStatusTwoAndNothingWritten) {
+  const std::string site = "site = \"" + test_data("sites/tiny_step").string() + "\"\n";
+  const std::string group = "[[group]]\nname = \"g\"\n[group.zip]\n\"grid.cell_size_m\" = [0.05]\n";
+  const std::vector<BadStudy> bad = {
+      {"unknown key", "[study]\nname = \"s\"\n" + site + "colour = \"red\"\n" + group, {}, "bad.toml:4: key 'study.colour'"},
+      {"no group", "[study]\nname = \"s\"\n" + site, {}, "at least one [[group]]"},
+      {"unequal zip", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\n[group.zip]\n\"step.height_m\" = [0.4, 0.5]\n"
+       "\"grid.cell_size_m\" = [0.05]\n", {}, "need equal lengths"},
+      {"bad override", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\n[group.zip]\n\"grid.cel_size_m\" = [0.05]\n",
+       {}, "case g_1: <--set>: key 'grid.cel_size_m': unknown key; did you mean 'grid.cell_size_m'?"},
+      {"bad value", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\n[group.zip]\n\"grid.cell_size_m\" = [-0.05]\n",
+       {}, "case g_1"},
+      {"folder name", "[study]\nname = \"../up\"\n" + site + group, {}, "bad.toml:2: key 'study.name'"},
+      {"syntax", "[study\nname = \"s\"\n", {}, "bad.toml:1"},
+      {"unknown group", "[study]\nname = \"s\"\n" + site + group, {"--group", "h"}, "has no group 'h'; its groups: g"},
+  };
+  for (const auto& study : bad) {
+    ScratchFolder scratch("bad_study");
+    write_whole_file(scratch / "bad.toml", study.text);
+    const auto before = snapshot(scratch.path());
+    std::vector<std::string> arguments = {"study", (scratch / "bad.toml").string(), "-o", (scratch / "out").string()};
+    arguments.insert(arguments.end(), study.extra.begin(), study.extra.end());
+    const auto result = run_runout(arguments, scratch.path());
+    EXPECT_EQ(result.exit_status, 2) << study.name;
+    EXPECT_NE(result.err.find(study.expected), std::string::npos) << study.name << ": " << result.err;
+    EXPECT_TRUE(snapshot(scratch.path()) == before) << study.name << ": something was written";
+  }
+}
+
+}  // namespace
+}  // namespace runout::app

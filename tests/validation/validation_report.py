@@ -1,0 +1,486 @@
+#!/usr/bin/python3
+"""The validation report of the step collapse, from the output of the validation study.
+
+    runout study sites/step_collapse/validation.toml -o out/validation
+    /usr/bin/python3 tests/validation/validation_report.py out/validation [FIGURES]
+
+Reads OUT/cases.csv and the cases' timeseries.csv and profiles.csv (nothing else), and
+C2009 Table 1 from tests/data/reference/step_collapse_phi30_rigid.csv. Writes OUT/report/:
+validation_table.csv (every Table-1 row beside C2009 and the laws), validation.md (all tables
+and the checks of docs/validation.md with their tolerances), and the figures (PNG) into FIGURES
+(default OUT/report; docs/images/validation for the committed report) when matplotlib is there
+(Debian: python3-matplotlib). Cases the study has not run yet are left out and said so.
+Definitions (docs/validation.md): L_ini = H_ini / a for C2009's rows too; relative difference
+= (runout - C2009) / C2009.
+"""
+import csv
+import math
+import os
+import statistics
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REFERENCE = os.path.join(HERE, "..", "data", "reference", "step_collapse_phi30_rigid.csv")
+G = 9.81
+MODELS = [("coulomb", "table1_coulomb", "Coulomb base"), ("weak_layer", "table1_weak_layer", "C2009's weak layer")]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def number(text):
+    return float(text) if text not in ("", None) else float("nan")
+
+
+def finite(x):
+    return x is not None and math.isfinite(x)
+
+
+def rel(ours, ref):
+    return (ours - ref) / ref if finite(ours) and finite(ref) and ref != 0 else float("nan")
+
+
+def pct(x, digits=1):
+    return f"{100 * x:+.{digits}f} %" if finite(x) else "-"
+
+
+def fmt(x, digits=3):
+    return f"{x:.{digits}g}" if finite(x) else "-"
+
+
+# ---- laws (tests/data/reference/README.md) ----
+def lube_runout(a):
+    return 1.2 * a if a < 1.8 else (1.9 * a ** (2 / 3) if a > 2.8 else float("nan"))
+
+
+def c2009_runout_fit(a):
+    return 1.44 * a if a < 4 else 2.04 * a ** 0.682
+
+
+def lube_duration(a):
+    return 3.3 * a ** 0.5
+
+
+def c2009_duration_fit(a):
+    return 3.684 * a ** 0.448
+
+
+def slope(xs, ys):
+    """Least-squares slope and intercept of ys on xs."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    b = sxy / sxx
+    return b, my - b * mx
+
+
+def piecewise_three(ts, xs, t_end):
+    """Continuous three-segment linear fit of xs(ts) on [0, t_end]: breakpoints b1 < b2 by a
+    grid search (step 0.01 in t/t_c), each candidate solved by linear least squares."""
+    import numpy as np
+
+    sel = [(t, x) for t, x in zip(ts, xs) if t <= t_end]
+    t = np.array([p[0] for p in sel])
+    x = np.array([p[1] for p in sel])
+    best = None
+    grid = np.arange(0.05, t_end - 0.05, 0.01)
+    for i, b1 in enumerate(grid):
+        for b2 in grid[i + 5:]:
+            basis = np.column_stack([np.ones_like(t), t, np.maximum(0, t - b1), np.maximum(0, t - b2)])
+            coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
+            sse = float(np.sum((basis @ coef - x) ** 2))
+            if best is None or sse < best[0]:
+                best = (sse, b1, b2, coef)
+    return best
+
+
+class Study:
+    def __init__(self, folder):
+        self.folder = folder
+        self.cases = {row["case"]: row for row in read_csv(os.path.join(folder, "cases.csv"))}
+
+    def get(self, case):
+        row = self.cases.get(case)
+        return row if row is not None and row["status"] == "finished" else None
+
+    def series(self, case, name):
+        path = os.path.join(self.folder, "cases", case, name)
+        return read_csv(path) if os.path.exists(path) else None
+
+    def missing(self, group):
+        return [c for c, r in self.cases.items() if r["group"] == group and r["status"] != "finished"]
+
+
+def table1(study, reference, out):
+    """Per base model: the Table-1 rows beside C2009 and the laws; the checks of issue 6."""
+    table_rows = []
+    checks = []
+    for model, group, title in MODELS:
+        rows = []
+        for ref in reference:
+            case = study.get(f"{group}_row{ref['row']}")
+            if case is None:
+                continue
+            a = float(ref["aspect_ratio"])
+            H = float(ref["H_ini_m"])
+            L = H / a
+            ours_dl = number(case["delta_L_m"]) / L
+            ours_hf = number(case["H_fin_m"]) / L
+            ours_tf = number(case["t_fin_s"]) / math.sqrt(L / G)
+            c_dl = float(ref["delta_L_m"]) / L
+            c_hf = float(ref["H_fin_m"]) / L
+            c_tf = float(ref["t_fin_s"]) / math.sqrt(L / G)
+            row = {
+                "base_model": model, "row": ref["row"], "aspect_ratio": a, "phi_b_deg": ref["phi_basal_or_layer_deg"],
+                "delta_L_over_L": ours_dl, "C2009_delta_L_over_L": c_dl, "delta_L_diff": rel(ours_dl, c_dl),
+                "Lube2005_delta_L_over_L": lube_runout(a), "C2009_fit_delta_L_over_L": c2009_runout_fit(a),
+                "H_fin_over_L": ours_hf, "C2009_H_fin_over_L": c_hf, "H_fin_diff": rel(ours_hf, c_hf),
+                "t_fin_over_sqrt_L_g": ours_tf, "C2009_t_fin_over_sqrt_L_g": c_tf, "t_fin_diff": rel(ours_tf, c_tf),
+                "Lube2005_t_fin": lube_duration(a), "volume_change": number(case["volume_relative_change"]),
+                "cell_size_m": number(case["cell_size_m"]), "n_points": case["n_points"], "cpu_time_s": number(case["cpu_time_s"]),
+            }
+            rows.append(row)
+        table_rows += rows
+        missing = study.missing(group)
+        out.append(f"\n### {title} (`{group}`)\n")
+        if missing:
+            out.append(f"Not run yet or not finished: {', '.join(missing)}.\n")
+        if not rows:
+            continue
+        out.append("| row | a | phi_b | dL/L | C2009 | diff | Lube law | H_fin/L | C2009 | diff | t_fin/sqrt(L/g) | C2009 | diff | Lube law | volume change |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            out.append(f"| {r['row']} | {fmt(r['aspect_ratio'])} | {r['phi_b_deg']} | {fmt(r['delta_L_over_L'])} | {fmt(r['C2009_delta_L_over_L'])} | "
+                       f"{pct(r['delta_L_diff'])} | {fmt(r['Lube2005_delta_L_over_L'])} | {fmt(r['H_fin_over_L'])} | {fmt(r['C2009_H_fin_over_L'])} | "
+                       f"{pct(r['H_fin_diff'])} | {fmt(r['t_fin_over_sqrt_L_g'])} | {fmt(r['C2009_t_fin_over_sqrt_L_g'])} | {pct(r['t_fin_diff'])} | "
+                       f"{fmt(r['Lube2005_t_fin'])} | {pct(r['volume_change'], 2)} |")
+        # Checks (issue 6), rows with phi_b = 30 for the exponent (a > 4 are all phi_b = 30).
+        tall = [r for r in rows if r["aspect_ratio"] > 4]
+        if len(tall) >= 2:
+            b, _ = slope([math.log(r["aspect_ratio"]) for r in tall], [math.log(r["delta_L_over_L"]) for r in tall])
+            checks.append((title, "exponent of dL/L for a > 4 (fit over %d rows)" % len(tall), f"{b:.3f}", "0.6-0.8 (C2009 0.682, experiments 2/3)", 0.6 <= b <= 0.8))
+        diffs = [abs(r["delta_L_diff"]) for r in rows if finite(r["delta_L_diff"])]
+        if diffs:
+            med = statistics.median(diffs)
+            checks.append((title, "median |dL - C2009| / C2009", pct(med), "<= 10 %", med <= 0.10))
+            checks.append((title, "largest |dL - C2009| / C2009", pct(max(diffs)), "<= 25 %", max(diffs) <= 0.25))
+        hf = [abs(r["H_fin_diff"]) for r in rows if r["aspect_ratio"] >= 3.2 and finite(r["H_fin_diff"])]
+        if hf:
+            checks.append((title, "largest |H_fin - C2009| / C2009, a >= 3.2", pct(max(hf)), "<= 20 %", max(hf) <= 0.20))
+        tf = [abs(r["t_fin_diff"]) for r in rows if finite(r["t_fin_diff"])]
+        n_no_stop = sum(1 for r in rows if not finite(r["t_fin_over_sqrt_L_g"]))
+        if tf:
+            checks.append((title, "largest |t_fin - C2009| / C2009" + (f" ({n_no_stop} rows never stopped)" if n_no_stop else ""),
+                           pct(max(tf)), "<= 25 %", max(tf) <= 0.25 and n_no_stop == 0))
+        lube = [(abs(rel(r["delta_L_over_L"], r["Lube2005_delta_L_over_L"])), abs(r["delta_L_diff"]))
+                for r in rows if finite(r["Lube2005_delta_L_over_L"]) and finite(r["delta_L_diff"])]
+        if lube:
+            to_lube = statistics.mean(x for x, _ in lube)
+            to_c2009 = statistics.mean(y for _, y in lube)
+            checks.append((title, f"mean |dL| difference over the {len(lube)} rows where Lube's law holds: from Lube 2005 / from C2009",
+                           f"{pct(to_lube)} / {pct(to_c2009)}", "(closer to the smaller)", None))
+    return table_rows, checks
+
+
+def phases(study, out, checks, figures):
+    """Three phases of the front at a = 3.2 (row 12): durations against 0.8, 1.9, 0.6 t_c."""
+    fits = {}
+    out.append("\n### Three phases of the front (a = 3.2, row 12)\n")
+    out.append("| base model | acceleration (t_c) | constant speed (t_c) | deceleration (t_c) | t_fin (t_c) |")
+    out.append("|---|---|---|---|---|")
+    for model, group, title in MODELS:
+        case = study.get(f"{group}_row12")
+        ts = study.series(f"{group}_row12", "timeseries.csv")
+        if case is None or ts is None:
+            continue
+        t_c = number(case["t_c_s"])
+        t_fin = number(case["t_fin_s"])
+        L = number(case["L_ini_m"])
+        if not finite(t_fin):
+            out.append(f"| {title} | - | - | - | front never stopped |")
+            continue
+        t = [number(r["time_s"]) / t_c for r in ts]
+        x = [(number(r["front_m"]) - L) / L for r in ts]
+        fit = piecewise_three(t, x, t_fin / t_c)
+        if fit is None:
+            continue
+        _, b1, b2, coef = fit
+        durations = (b1, b2 - b1, t_fin / t_c - b2)
+        fits[model] = (t, x, fit, t_fin / t_c)
+        out.append(f"| {title} | {durations[0]:.2f} | {durations[1]:.2f} | {durations[2]:.2f} | {t_fin / t_c:.2f} |")
+        expected = (0.8, 1.9, 0.6)
+        worst = max(abs(d - e) / e for d, e in zip(durations, expected))
+        checks.append((title, "three phases at a = 3.2: largest |duration - (0.8, 1.9, 0.6) t_c| / expected",
+                       pct(worst), "<= 30 %", worst <= 0.30))
+    return fits
+
+
+def friction(study, out, checks):
+    out.append("\n### Internal friction angle (group `friction`)\n")
+    out.append("| case | dL (m), phi = 25 | 30 | 40 | falls as phi rises |")
+    out.append("|---|---|---|---|---|")
+    for label in ["a3.2_coulomb", "a10_coulomb", "a3.2_weak_layer", "a10_weak_layer"]:
+        values = []
+        for k in (1, 2, 3):
+            case = study.get(f"friction_{label}_{k}")
+            values.append(number(case["delta_L_m"]) if case else float("nan"))
+        if not all(finite(v) for v in values):
+            out.append(f"| {label} | {' | '.join(fmt(v) for v in values)} | not all run |")
+            continue
+        falls = values[0] > values[1] > values[2]
+        out.append(f"| {label} | {' | '.join(fmt(v) for v in values)} | {'yes' if falls else 'NO'} |")
+        checks.append(("friction", f"runout falls as phi rises 25 -> 30 -> 40 ({label})", " > ".join(fmt(v) for v in values), "strictly falling", falls))
+    out.append("\n### Basal friction: dL(phi_b = 10) / dL(phi_b = 30) at a = 3.2 (rows 10 and 12)\n")
+    for model, group, title in MODELS:
+        low, high = study.get(f"{group}_row10"), study.get(f"{group}_row12")
+        if low and high:
+            ratio = number(low["delta_L_m"]) / number(high["delta_L_m"])
+            out.append(f"- {title}: {ratio:.3f}")
+            if model == "weak_layer":
+                checks.append((title, "dL(phi_b = 10) / dL(phi_b = 30), a = 3.2", f"{ratio:.3f}", "< 1.3", ratio < 1.3))
+            else:
+                checks.append((title, "dL(phi_b = 10) / dL(phi_b = 30), a = 3.2", f"{ratio:.3f}", "(reported)", None))
+
+
+def convergence_series(study, group, label):
+    cases = sorted((r for c, r in study.cases.items() if r["group"] == group and r["label"].startswith(label + "_")
+                    and r["status"] == "finished"), key=lambda r: -number(r["cell_size_m"]))
+    return cases
+
+
+def richardson(hs, fs):
+    """Observed order and extrapolated value from the three finest sizes (None when the
+    differences change sign or do not shrink: not in the asymptotic range)."""
+    if len(fs) < 3:
+        return None, None
+    (h1, h2, h3), (f1, f2, f3) = hs[-3:], fs[-3:]
+    d12, d23 = f1 - f2, f2 - f3
+    if d12 == 0 or d23 == 0 or d12 * d23 < 0 or abs(d23) >= abs(d12):
+        return None, None
+    r = h2 / h3
+    p = math.log(abs(d12) / abs(d23)) / math.log(h1 / h2)
+    return p, f3 - d23 / (r ** p - 1)
+
+
+def convergence(study, out, checks):
+    """Error against run time: the cell-size series, observed order, extrapolated values."""
+    series = {}
+    out.append("\n### Convergence in the cell size (error against run time)\n")
+    for group, title in [("convergence", "Coulomb base"), ("convergence_weak_layer", "C2009's weak layer")]:
+        for label in ["a3.2", "a10"]:
+            rows = convergence_series(study, group, label)
+            if not rows:
+                continue
+            hs = [number(r["cell_size_m"]) for r in rows]
+            quantities = {}
+            for key in ["delta_L_m", "H_fin_m"]:
+                fs = [number(r[key]) for r in rows]
+                p, extrapolated = richardson(hs, fs)
+                quantities[key] = (fs, p, extrapolated)
+            fs, p, ext = quantities["delta_L_m"]
+            reference = ext if ext is not None else fs[-1]
+            series[(group, label)] = (rows, hs, fs, reference, ext is not None)
+            out.append(f"\n{title}, a = {label[1:]}: observed order of dL {fmt(p) if p else 'not defined (not in the asymptotic range)'}, "
+                       f"extrapolated dL {fmt(ext, 4) if ext is not None else '- (finest used)'} m; observed order of H_fin "
+                       f"{fmt(quantities['H_fin_m'][1]) if quantities['H_fin_m'][1] else 'not defined'}, extrapolated "
+                       f"{fmt(quantities['H_fin_m'][2], 4) if quantities['H_fin_m'][2] is not None else '-'} m\n")
+            out.append("| h (m) | points | dL (m) | error of dL | H_fin (m) | volume change | steps | CPU time (s) | wall time (s) |")
+            out.append("|---|---|---|---|---|---|---|---|---|")
+            for r, f in zip(rows, fs):
+                out.append(f"| {fmt(number(r['cell_size_m']), 4)} | {r['n_points']} | {fmt(f, 4)} | {pct(rel(f, reference))} | "
+                           f"{fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | {r['n_steps']} | "
+                           f"{fmt(number(r['cpu_time_s']))} | {fmt(number(r['wall_time_s']))} |")
+            if len(fs) >= 2:
+                change = abs(fs[-1] - fs[-2]) / abs(fs[-1])
+                checks.append((title, f"dL change between the two finest sizes, a = {label[1:]} (h = {fmt(hs[-2])}, {fmt(hs[-1])} m)",
+                               pct(change), "< 3 %", change < 0.03 and len(fs) >= 4))
+    return series
+
+
+def options(study, out, series):
+    """The core's options at a = 3.2, each against the default's extrapolated runout."""
+    base = series.get(("convergence", "a3.2"))
+    reference = base[3] if base else float("nan")
+    out.append(f"\n### Options of the core at a = 3.2 (error against the default's extrapolated dL = {fmt(reference, 4)} m)\n")
+    out.append("| option | h (m) | dL (m) | error | H_fin (m) | volume change | CPU time (s) |")
+    out.append("|---|---|---|---|---|---|---|")
+    curves = {}
+    for label in ["linear_pic", "musl", "pic", "ppc3", "no_fbar"]:
+        rows = convergence_series(study, "options", label)
+        curves[label] = rows
+        for r in rows:
+            f = number(r["delta_L_m"])
+            out.append(f"| {label} | {fmt(number(r['cell_size_m']), 4)} | {fmt(f, 4)} | {pct(rel(f, reference))} | "
+                       f"{fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | {fmt(number(r['cpu_time_s']))} |")
+    out.append("\n### Young's modulus at a = 3.2 (group `youngs_modulus`)\n")
+    out.append("| E (MPa) | dL (m) | against E = 10 MPa | H_fin (m) | t_fin (s) | steps | CPU time (s) |")
+    out.append("|---|---|---|---|---|---|---|")
+    ten = study.get("youngs_modulus_E10")
+    for label, E in [("E1", 1), ("E3", 3), ("E10", 10), ("E30", 30), ("E100", 100)]:
+        r = study.get(f"youngs_modulus_{label}")
+        if r is None:
+            continue
+        f = number(r["delta_L_m"])
+        out.append(f"| {E} | {fmt(f, 4)} | {pct(rel(f, number(ten['delta_L_m'])) if ten else float('nan'))} | {fmt(number(r['H_fin_m']), 4)} | "
+                   f"{fmt(number(r['t_fin_s']), 3)} | {r['n_steps']} | {fmt(number(r['cpu_time_s']))} |")
+    return curves, reference
+
+
+def figures(study, reference_rows, table_rows, fits, series, curves, option_reference, folder):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is missing (Debian: apt-get install python3-matplotlib): tables written, no figures", file=sys.stderr)
+        return []
+    os.makedirs(folder, exist_ok=True)
+    written = []
+
+    def save(fig, name):
+        path = os.path.join(folder, name)
+        fig.savefig(path, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        written.append(path)
+
+    import numpy as np
+    a_all = np.logspace(math.log10(0.5), math.log10(25), 200)
+    markers = {"coulomb": ("o", "tab:blue"), "weak_layer": ("s", "tab:orange")}
+    # Fig. 5: normalised runout against a.
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    ref30 = [r for r in reference_rows if r["phi_basal_or_layer_deg"] == "30"]
+    ax.plot([float(r["aspect_ratio"]) for r in ref30],
+            [float(r["delta_L_m"]) / (float(r["H_ini_m"]) / float(r["aspect_ratio"])) for r in ref30], "k^", mfc="none", label="C2009 Table 1")
+    for model, _, title in MODELS:
+        rows = [r for r in table_rows if r["base_model"] == model and r["phi_b_deg"] == "30"]
+        if rows:
+            m, c = markers[model]
+            ax.plot([r["aspect_ratio"] for r in rows], [r["delta_L_over_L"] for r in rows], m, color=c, label=f"runout, {title}")
+    lube = [lube_runout(a) for a in a_all]
+    ax.plot(a_all, lube, "g--", label="Lube et al. 2005: 1.2a, 1.9a^(2/3)")
+    ax.plot(a_all, [c2009_runout_fit(a) for a in a_all], "k:", label="C2009 fit: 1.44a, 2.04a^0.682")
+    ax.set_xscale("log"); ax.set_yscale("log")
+    ax.set_xlabel("a = H_ini / L_ini"); ax.set_ylabel("delta_L / L_ini"); ax.legend(fontsize=8); ax.grid(True, which="both", alpha=0.3)
+    save(fig, "runout_vs_aspect_ratio.png")
+    # Fig. 6: final height.
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    ax.plot([float(r["aspect_ratio"]) for r in ref30],
+            [float(r["H_fin_m"]) / (float(r["H_ini_m"]) / float(r["aspect_ratio"])) for r in ref30], "k^", mfc="none", label="C2009 Table 1")
+    for model, _, title in MODELS:
+        rows = [r for r in table_rows if r["base_model"] == model and r["phi_b_deg"] == "30"]
+        if rows:
+            m, c = markers[model]
+            ax.plot([r["aspect_ratio"] for r in rows], [r["H_fin_over_L"] for r in rows], m, color=c, label=f"runout, {title}")
+    low = a_all[a_all < 1.15]
+    ax.plot(low, low, "g--", label="Lube et al. 2005: H_fin/L_ini = a (a < 1.15)")
+    ax.set_xscale("log"); ax.set_yscale("log")
+    ax.set_xlabel("a = H_ini / L_ini"); ax.set_ylabel("H_fin / L_ini"); ax.legend(fontsize=8); ax.grid(True, which="both", alpha=0.3)
+    save(fig, "final_height_vs_aspect_ratio.png")
+    # Fig. 7a: front against t / t_c.
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for row in ["2", "7", "12", "18", "23", "30"]:
+        case = study.get(f"table1_coulomb_row{row}")
+        ts = study.series(f"table1_coulomb_row{row}", "timeseries.csv")
+        if case is None or ts is None:
+            continue
+        t_c, L = number(case["t_c_s"]), number(case["L_ini_m"])
+        ax.plot([number(r["time_s"]) / t_c for r in ts], [(number(r["front_m"]) - L) / L for r in ts], label=f"a = {fmt(number(case['aspect_ratio']))}")
+    if "coulomb" in fits:
+        _, _, (_, b1, b2, coef), t_end = fits["coulomb"]
+        tt = np.linspace(0, t_end, 200)
+        ax.plot(tt, coef[0] + coef[1] * tt + coef[2] * np.maximum(0, tt - b1) + coef[3] * np.maximum(0, tt - b2), "k--", lw=1,
+                label="three-phase fit, a = 3.2")
+    ax.set_xlabel("t / t_c"); ax.set_ylabel("(x_front - L_ini) / L_ini"); ax.legend(fontsize=8); ax.grid(True, alpha=0.3)
+    ax.set_title("Coulomb base")
+    save(fig, "front_vs_time.png")
+    # Fig. 1d: normalised final profiles.
+    fig, ax = plt.subplots(figsize=(7.5, 3.6))
+    for row in ["2", "18", "23", "30"]:
+        case = study.get(f"table1_coulomb_row{row}")
+        profiles = study.series(f"table1_coulomb_row{row}", "profiles.csv")
+        if case is None or profiles is None:
+            continue
+        last = max(number(r["time_s"]) for r in profiles)
+        final = [r for r in profiles if number(r["time_s"]) == last]
+        L = number(case["L_ini_m"])
+        ax.plot([number(r["x_m"]) / L for r in final], [number(r["surface_m"]) / L for r in final], label=f"a = {fmt(number(case['aspect_ratio']))}")
+    ax.set_xlabel("x / L_ini"); ax.set_ylabel("z / L_ini"); ax.legend(fontsize=8); ax.grid(True, alpha=0.3)
+    ax.set_title("final deposits, Coulomb base")
+    save(fig, "final_profiles.png")
+    # Fig. 16: static and flowing areas.
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for model, group, title in MODELS:
+        case = study.get(f"{group}_row12")
+        ts = study.series(f"{group}_row12", "timeseries.csv")
+        if case is None or ts is None:
+            continue
+        t_c = number(case["t_c_s"])
+        area0 = number(ts[0]["static_area_m2"]) + number(ts[0]["flowing_area_m2"])
+        t = [number(r["time_s"]) / t_c for r in ts]
+        ax.plot(t, [number(r["static_area_m2"]) / area0 for r in ts], "-", color=markers[model][1], label=f"static, {title}")
+        ax.plot(t, [number(r["flowing_area_m2"]) / area0 for r in ts], "--", color=markers[model][1], label=f"flowing, {title}")
+    ax.set_xlabel("t / t_c"); ax.set_ylabel("area / initial area"); ax.legend(fontsize=8); ax.grid(True, alpha=0.3)
+    ax.set_title("a = 3.2")
+    save(fig, "static_flowing_areas.png")
+    # Error against run time.
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for (group, label), (rows, hs, fs, reference, extrapolated) in series.items():
+        errors = [abs(rel(f, reference)) for f in fs]
+        cpu = [number(r["cpu_time_s"]) for r in rows]
+        pts = [(c, e) for c, e in zip(cpu, errors) if e > 0 and finite(c)]
+        if pts:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"{group}, a = {label[1:]}" + ("" if extrapolated else " (vs finest)"))
+    for label, rows in curves.items():
+        pts = [(number(r["cpu_time_s"]), abs(rel(number(r["delta_L_m"]), option_reference))) for r in rows]
+        pts = [p for p in pts if finite(p[0]) and finite(p[1]) and p[1] > 0]
+        if pts:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "x:", label=f"option {label}, a = 3.2")
+    ax.set_xscale("log"); ax.set_yscale("log")
+    ax.set_xlabel("CPU time of the run (s, one thread)"); ax.set_ylabel("|delta_L - extrapolated| / extrapolated")
+    ax.legend(fontsize=7); ax.grid(True, which="both", alpha=0.3)
+    save(fig, "error_vs_run_time.png")
+    return written
+
+
+def main():
+    if len(sys.argv) not in (2, 3):
+        print(__doc__, file=sys.stderr)
+        return 2
+    folder = sys.argv[1]
+    if not os.path.exists(os.path.join(folder, "cases.csv")):
+        print(f"error: {folder}/cases.csv does not exist: run `runout study sites/step_collapse/validation.toml -o {folder}` first", file=sys.stderr)
+        return 2
+    study = Study(folder)
+    reference = read_csv(REFERENCE)
+    report = os.path.join(folder, "report")
+    os.makedirs(report, exist_ok=True)
+    out = ["## Tables (generated by tests/validation/validation_report.py)"]
+    table_rows, checks = table1(study, reference, out)
+    fits = phases(study, out, checks, None)
+    friction(study, out, checks)
+    series = convergence(study, out, checks)
+    curves, option_reference = options(study, out, series)
+    written = figures(study, reference, table_rows, fits, series, curves, option_reference,
+                      sys.argv[2] if len(sys.argv) == 3 else report)
+    summary = ["## Checks (issue 6)", "", "| part | check | measured | tolerance | passes |", "|---|---|---|---|---|"]
+    for part, what, measured, tolerance, ok in checks:
+        summary.append(f"| {part} | {what} | {measured} | {tolerance} | {'-' if ok is None else ('yes' if ok else '**no**')} |")
+    text = "\n".join(summary + [""] + out) + "\n"
+    if table_rows:
+        with open(os.path.join(report, "validation_table.csv"), "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(table_rows[0].keys()))
+            writer.writeheader()
+            writer.writerows(table_rows)
+    with open(os.path.join(report, "validation.md"), "w") as f:
+        f.write(text)
+    print(text)
+    for path in written:
+        print("figure:", path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
