@@ -363,6 +363,8 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
          << std::setprecision(3) << seconds << " s";
     std::cout << line.str() << "\n" << std::flush;
+    // The tables so far (rank 0 sees the other ranks' finished cases too): progress to look at.
+    if (ranks.rank() == 0) write_tables(folder, cases);
     if (case_status == exit_interrupted) {
       status = exit_interrupted;
       break;

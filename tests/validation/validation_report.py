@@ -349,35 +349,34 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
     import numpy as np
     a_all = np.logspace(math.log10(0.5), math.log10(25), 200)
     markers = {"coulomb": ("o", "tab:blue"), "weak_layer": ("s", "tab:orange")}
-    # Fig. 5: normalised runout against a.
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
     ref30 = [r for r in reference_rows if r["phi_basal_or_layer_deg"] == "30"]
-    ax.plot([float(r["aspect_ratio"]) for r in ref30],
-            [float(r["delta_L_m"]) / (float(r["H_ini_m"]) / float(r["aspect_ratio"])) for r in ref30], "k^", mfc="none", label="C2009 Table 1")
-    for model, _, title in MODELS:
-        rows = [r for r in table_rows if r["base_model"] == model and r["phi_b_deg"] == "30"]
-        if rows:
-            m, c = markers[model]
-            ax.plot([r["aspect_ratio"] for r in rows], [r["delta_L_over_L"] for r in rows], m, color=c, label=f"runout, {title}")
-    lube = [lube_runout(a) for a in a_all]
-    ax.plot(a_all, lube, "g--", label="Lube et al. 2005: 1.2a, 1.9a^(2/3)")
+
+    def against_aspect_ratio(reference_key, ours_key, ylabel):
+        """C2009's phi_b = 30 rows and ours (both base models), normalised by L_ini, log-log."""
+        fig, ax = plt.subplots(figsize=(6.4, 4.6))
+        ax.plot([float(r["aspect_ratio"]) for r in ref30],
+                [float(r[reference_key]) / (float(r["H_ini_m"]) / float(r["aspect_ratio"])) for r in ref30], "k^", mfc="none",
+                label="C2009 Table 1")
+        for model, _, title in MODELS:
+            rows = [r for r in table_rows if r["base_model"] == model and r["phi_b_deg"] == "30"]
+            if rows:
+                m, c = markers[model]
+                ax.plot([r["aspect_ratio"] for r in rows], [r[ours_key] for r in rows], m, color=c, label=f"runout, {title}")
+        ax.set_xscale("log"); ax.set_yscale("log")
+        ax.set_xlabel("a = H_ini / L_ini"); ax.set_ylabel(ylabel); ax.grid(True, which="both", alpha=0.3)
+        return fig, ax
+
+    # Fig. 5: normalised runout against a.
+    fig, ax = against_aspect_ratio("delta_L_m", "delta_L_over_L", "delta_L / L_ini")
+    ax.plot(a_all, [lube_runout(a) for a in a_all], "g--", label="Lube et al. 2005: 1.2a, 1.9a^(2/3)")
     ax.plot(a_all, [c2009_runout_fit(a) for a in a_all], "k:", label="C2009 fit: 1.44a, 2.04a^0.682")
-    ax.set_xscale("log"); ax.set_yscale("log")
-    ax.set_xlabel("a = H_ini / L_ini"); ax.set_ylabel("delta_L / L_ini"); ax.legend(fontsize=8); ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
     save(fig, "runout_vs_aspect_ratio.png")
     # Fig. 6: final height.
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    ax.plot([float(r["aspect_ratio"]) for r in ref30],
-            [float(r["H_fin_m"]) / (float(r["H_ini_m"]) / float(r["aspect_ratio"])) for r in ref30], "k^", mfc="none", label="C2009 Table 1")
-    for model, _, title in MODELS:
-        rows = [r for r in table_rows if r["base_model"] == model and r["phi_b_deg"] == "30"]
-        if rows:
-            m, c = markers[model]
-            ax.plot([r["aspect_ratio"] for r in rows], [r["H_fin_over_L"] for r in rows], m, color=c, label=f"runout, {title}")
+    fig, ax = against_aspect_ratio("H_fin_m", "H_fin_over_L", "H_fin / L_ini")
     low = a_all[a_all < 1.15]
     ax.plot(low, low, "g--", label="Lube et al. 2005: H_fin/L_ini = a (a < 1.15)")
-    ax.set_xscale("log"); ax.set_yscale("log")
-    ax.set_xlabel("a = H_ini / L_ini"); ax.set_ylabel("H_fin / L_ini"); ax.legend(fontsize=8); ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
     save(fig, "final_height_vs_aspect_ratio.png")
     # Fig. 7a: front against t / t_c.
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
