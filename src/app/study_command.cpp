@@ -22,7 +22,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <numeric>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -91,7 +90,8 @@ struct PlannedCase {
   std::vector<std::string> overrides;  // the case's, then the command line's
   std::string config_hash;
   double cost = 0.0;                   // estimated point-updates to the end time
-  int rank = 0;
+  int rank = -1;                       // the rank that runs it; -1: not selected (--group)
+  bool selected = true;
 };
 
 enum class CaseState { done, resumable, fresh };
@@ -148,16 +148,15 @@ void record_costs(const fs::path& case_folder, double wall_seconds, double cpu, 
   io::write_text_atomically(case_folder / "study_case.json", json.dump(2) + "\n");
 }
 
-// Cases validated and costed before anything is written: a bad case stops the study (status 2)
-// with the case named, and OUT untouched.
+// Every case of the study validated and costed before anything is written (a bad case stops
+// the study, status 2, with the case named, and OUT untouched); those of --group selected. The
+// tables list them all, so that a study run group by group ends with one table.
 std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptions& options) {
   std::vector<PlannedCase> planned;
   for (const auto& study_case : study.cases) {
-    if (!options.groups.empty() &&
-        std::find(options.groups.begin(), options.groups.end(), study_case.group) == options.groups.end()) {
-      continue;
-    }
-    PlannedCase entry{study_case, study_case.overrides, "", 0.0, 0};
+    const bool selected = options.groups.empty() ||
+                          std::find(options.groups.begin(), options.groups.end(), study_case.group) != options.groups.end();
+    PlannedCase entry{study_case, study_case.overrides, "", 0.0, -1, selected};
     entry.overrides.insert(entry.overrides.end(), options.overrides.begin(), options.overrides.end());
     try {
       const config::SiteConfig site = config::load_site(study.site, entry.overrides);
@@ -191,8 +190,10 @@ std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptio
 // Longest processing time first: each case, costliest first, to the rank with the least work so
 // far (ties to the lower rank). Every rank computes the same assignment from the same list.
 void assign_ranks(std::vector<PlannedCase>& cases, int n_ranks) {
-  std::vector<std::size_t> order(cases.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<std::size_t> order;
+  for (std::size_t index = 0; index < cases.size(); ++index) {
+    if (cases[index].selected) order.push_back(index);
+  }
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cases[a].cost > cases[b].cost; });
   std::vector<double> load(static_cast<std::size_t>(n_ranks), 0.0);
   for (std::size_t index : order) {
@@ -298,11 +299,15 @@ const char* state_name(CaseState state) {
 
 void print_plan(const config::StudyConfig& study, const std::vector<PlannedCase>& cases, const fs::path& folder) {
   double total = 0.0;
-  for (const auto& entry : cases) total += entry.cost;
+  std::size_t n_selected = 0;
+  for (const auto& entry : cases) {
+    if (entry.selected) total += entry.cost, ++n_selected;
+  }
   std::cout << "study " << study.name << " (" << study.file.string() << "), site " << study.site.string() << ", "
-            << cases.size() << " cases, at most " << std::setprecision(3) << total
+            << n_selected << " cases selected of " << cases.size() << ", at most " << std::setprecision(3) << total
             << " point-updates in all (runs stop earlier once at rest)\n";
   for (const auto& entry : cases) {
+    if (!entry.selected) continue;
     std::cout << "  " << entry.study_case.id << "  rank " << entry.rank << "  " << std::setprecision(3) << entry.cost
               << " point-updates  " << state_name(state_of(folder / "cases" / entry.study_case.id, entry.config_hash))
               << "  " << joined(entry.overrides, " ") << "\n";

@@ -252,17 +252,30 @@ def convergence_series(study, group, label):
 
 
 def richardson(hs, fs):
-    """Observed order and extrapolated value from the three finest sizes (None when the
-    differences change sign or do not shrink: not in the asymptotic range)."""
+    """Observed order p and extrapolated value f* from the three finest sizes, f(h) = f* + C h^p
+    solved exactly for unequal ratios (the sizes are rounded so that L_ini is a whole number of
+    cells) by bisection on p in [0.05, 8]. None when the differences change sign or do not
+    shrink: not in the asymptotic range."""
     if len(fs) < 3:
         return None, None
     (h1, h2, h3), (f1, f2, f3) = hs[-3:], fs[-3:]
     d12, d23 = f1 - f2, f2 - f3
     if d12 == 0 or d23 == 0 or d12 * d23 < 0 or abs(d23) >= abs(d12):
         return None, None
-    r = h2 / h3
-    p = math.log(abs(d12) / abs(d23)) / math.log(h1 / h2)
-    return p, f3 - d23 / (r ** p - 1)
+    target = d12 / d23
+
+    def ratio(p):
+        return (h1 ** p - h2 ** p) / (h2 ** p - h3 ** p)
+
+    lo, hi = 0.05, 8.0
+    if not ratio(lo) <= target <= ratio(hi):
+        return None, None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ratio(mid) < target else (lo, mid)
+    p = 0.5 * (lo + hi)
+    c = d23 / (h2 ** p - h3 ** p)
+    return p, f3 - c * h3 ** p
 
 
 def convergence(study, out, checks):
