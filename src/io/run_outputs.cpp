@@ -280,6 +280,7 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("delta_L_m", s.delta_L)
       .set("H_fin_m", s.H_fin)
       .set("H_fin_back_wall_m", s.H_fin_back_wall)
+      .set("H_fin_from_volume_m", s.H_fin_from_volume)
       .set("t_fin_s", s.t_fin)
       .set("t_c_s", s.t_c)
       .set("normalised", normalised)

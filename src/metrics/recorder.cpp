@@ -83,8 +83,9 @@ Summary Recorder::summary(const core::Simulation& simulation, const std::string&
   out.aspect_ratio = H_ini_ / L_ini_;
   out.L_fin = final_fronts.front;
   out.delta_L = out.L_fin - L_ini_;
-  out.H_fin = *std::max_element(final_profile.thickness.begin(), final_profile.thickness.end());
-  out.H_fin_back_wall = final_profile.thickness.front();
+  out.H_fin = *std::max_element(final_profile.surface.begin(), final_profile.surface.end());
+  out.H_fin_back_wall = final_profile.surface.front();
+  out.H_fin_from_volume = *std::max_element(final_profile.thickness.begin(), final_profile.thickness.end());
   out.t_fin = arrest_time();
   out.t_c = t_c_;
   out.front_mass99 = final_fronts.mass99;

@@ -28,8 +28,13 @@ struct Summary {
   double aspect_ratio = 0.0;
   double H_ini = 0.0, L_ini = 0.0;      // m
   double L_fin = 0.0, delta_L = 0.0;    // m
-  double H_fin = 0.0;                   // m, largest final thickness
-  double H_fin_back_wall = 0.0;         // m, final thickness in the first cell at the back wall
+  // Final heights of the deposit's surface above the base (the tops of the points; docs/theory.md,
+  // "What a run reports"): largest, and in the first cell at the back wall, m.
+  double H_fin = 0.0;
+  double H_fin_back_wall = 0.0;
+  // The largest final thickness from the points' volumes (area in a cell-wide bin / its width), m:
+  // it counts any numerical volume gain (volume_relative_change) and aliases between bins.
+  double H_fin_from_volume = 0.0;
   double t_fin = 0.0;                   // s, NaN when the front had not stopped by the end
   double t_c = 0.0;                     // s, sqrt(H_ini / g)
   double front_mass99 = 0.0, farthest_point = 0.0;  // m

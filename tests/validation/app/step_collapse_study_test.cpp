@@ -1,0 +1,80 @@
+// The coarse subset of the validation study that CI runs (tests/data/studies/validation_ci.toml):
+// rows 12 (a = 3.2) and 23 (a = 10) of C2009 Table 1, Coulomb base, h = 25 mm, through
+// `runout study` as a user runs the study. Checked against C2009's published values
+// (tests/data/reference/step_collapse_phi30_rigid.csv) within a bound made of two parts:
+// - the study's own tolerance on the runout, 25 % (issue 6: no row beyond 25 % of C2009), and
+// - the discretisation error of this coarse size, measured by the study's convergence groups
+//   (docs/validation.md, "Convergence"): |delta_L(25 mm) - delta_L(finest)| / delta_L(finest).
+// A run at 25 mm that lands further from C2009 than both together means the physics or numerics
+// changed, not the resolution. Mass is exact by construction (points carry it), so its change is
+// asserted to round-off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "unit/app/runout_process.hpp"
+
+namespace runout::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_whole_file;
+using testing::run_runout;
+using testing::ScratchFolder;
+using testing::test_data;
+
+struct ReferenceRow {
+  double aspect_ratio = 0.0;
+  double delta_L = 0.0;  // m
+};
+
+// C2009 Table 1 as copied into the repository, by row number.
+std::map<std::string, ReferenceRow> c2009_rows() {
+  std::ifstream in(test_data("reference/step_collapse_phi30_rigid.csv"));
+  std::map<std::string, ReferenceRow> rows;
+  std::string line;
+  std::getline(in, line);  // header: row,aspect_ratio,H_ini_m,L_ini_m,phi_internal_deg,phi_basal_or_layer_deg,
+                           // erodible_layer_thickness_m,H_fin_m,L_fin_m,delta_L_m,...
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream parts(line);
+    for (std::string field; std::getline(parts, field, ',');) fields.push_back(field);
+    rows[fields[0]] = {std::stod(fields[1]), std::stod(fields[9])};
+  }
+  return rows;
+}
+
+struct Expectation {
+  std::string row;
+  double discretisation_error;  // measured at h = 25 mm against the finest size (docs/validation.md)
+};
+
+TEST(ValidationSubset, CoarseRunoutLiesWithinC2009PlusTheMeasuredCoarseGridError) {
+  ScratchFolder scratch("validation_ci");
+  const auto result =
+      run_runout({"study", test_data("studies/validation_ci.toml").string(), "-o", (scratch / "out").string()},
+                 scratch.path(), 600.0);
+  ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
+  const auto reference = c2009_rows();
+  const double study_tolerance = 0.25;
+  for (const Expectation& expected : {Expectation{"12", RUNOUT_CI_ERROR_ROW12}, Expectation{"23", RUNOUT_CI_ERROR_ROW23}}) {
+    const auto metrics = nlohmann::json::parse(read_whole_file(scratch / "out" / "cases" / ("coarse_row" + expected.row) / "metrics.json"));
+    const ReferenceRow& c2009 = reference.at(expected.row);
+    EXPECT_DOUBLE_EQ(metrics.at("aspect_ratio").get<double>(), c2009.aspect_ratio);
+    const double delta_L = metrics.at("delta_L_m").get<double>();
+    const double difference = std::abs(delta_L - c2009.delta_L) / c2009.delta_L;
+    RecordProperty("row" + expected.row + "_delta_L_m", std::to_string(delta_L));
+    EXPECT_LE(difference, study_tolerance + expected.discretisation_error)
+        << "row " << expected.row << ": delta_L = " << delta_L << " m against C2009's " << c2009.delta_L << " m";
+    EXPECT_EQ(metrics.at("stop_reason").get<std::string>(), "all material stopped") << "row " << expected.row;
+    EXPECT_LT(std::abs(metrics.at("mass_relative_change").get<double>()), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace runout::app
