@@ -62,7 +62,13 @@ TEST(ValidationSubset, CoarseRunoutLiesWithinC2009PlusTheMeasuredCoarseGridError
   ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
   const auto reference = c2009_rows();
   const double study_tolerance = 0.25;
-  for (const Expectation& expected : {Expectation{"12", RUNOUT_CI_ERROR_ROW12}, Expectation{"23", RUNOUT_CI_ERROR_ROW23}}) {
+  // The coarse size's error, measured by the study on 2026-12-13 (docs/validation.md,
+  // "Convergence"): a = 3.2, h = 26.8 mm (L_ini / 7): delta_L = 0.674 m against 0.894 m extrapolated
+  // from 26.8, 12.5 and 6.25 mm (observed order 1.86): 24.7 %; a = 10, h = 25 mm: 0.931 m against
+  // 1.030 m at 6.25 mm (not yet in the asymptotic range, so the finest run stands in): 9.6 %.
+  const Expectation row12{"12", 0.247};
+  const Expectation row23{"23", 0.096};
+  for (const Expectation& expected : {row12, row23}) {
     const auto metrics = nlohmann::json::parse(read_whole_file(scratch / "out" / "cases" / ("coarse_row" + expected.row) / "metrics.json"));
     const ReferenceRow& c2009 = reference.at(expected.row);
     EXPECT_DOUBLE_EQ(metrics.at("aspect_ratio").get<double>(), c2009.aspect_ratio);
