@@ -43,6 +43,15 @@ struct LinearShape {
   }
   // APIC: for multilinear weights B D^-1 equals the velocity gradient (Jiang et al. 2015, sec. 5.3).
   static constexpr double inertia_inverse(double) { return 0.0; }
+  // APIC inertia tensor D_p = sum_i w_ip (x_i - x_p)(x_i - x_p)^T, diagonal for tensor-product
+  // weights: h^2 f (1 - f) in each direction, f the point's place in its cell.
+  static Vec2 inertia_diagonal(const Vec2& x, const GridGeometry& grid) {
+    const Vec2 local = (x - grid.origin) / grid.cell_size;
+    const double fx = local.x() - std::floor(local.x());
+    const double fz = local.y() - std::floor(local.y());
+    const double h2 = grid.cell_size * grid.cell_size;
+    return Vec2(h2 * fx * (1.0 - fx), h2 * fz * (1.0 - fz));
+  }
 };
 
 // Quadratic B-splines: three nodes a direction, C1 gradients (Steffen et al. 2008).
@@ -61,6 +70,10 @@ struct QuadraticBSplineShape {
   }
   // APIC inertia tensor D = h^2/4 I for quadratic B-splines (Jiang et al. 2015, eq. 23).
   static double inertia_inverse(double cell_size) { return 4.0 / (cell_size * cell_size); }
+  static Vec2 inertia_diagonal(const Vec2&, const GridGeometry& grid) {
+    const double quarter_h2 = 0.25 * grid.cell_size * grid.cell_size;
+    return Vec2(quarter_h2, quarter_h2);
+  }
 
  private:
   // f in [0.5, 1.5): the distance from the first node, in cells.

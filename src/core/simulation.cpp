@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "core/kinematics.hpp"
+#include "core/shape.hpp"
 #include "geometry/seeding.hpp"
 
 namespace runout::core {
@@ -175,6 +176,23 @@ double deterministic_sum(std::size_t n, std::vector<double>& block_sum, Term&& t
 }
 
 }  // namespace
+
+// The kinetic energy of the points' velocity fields: 1/2 m_p |v_p|^2, plus with APIC the affine
+// part 1/2 m_p tr(C_p D_p C_p^T) of v_p + C_p (x - x_p) over the stencil (D_p the inertia tensor
+// of the weights, shape.hpp), which points-to-grid hands to the nodes with the rest.
+double Simulation::point_kinetic_energy(const std::vector<Vec2>& v, const std::vector<Mat2>& C) {
+  const auto& geometry = grid_.geometry;
+  const bool linear = scene_.grid.shape == config::ShapeFunction::linear;
+  return deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
+    double twice_per_mass = v[p].squaredNorm();
+    if (apic_) {
+      const Vec2 inertia = linear ? LinearShape::inertia_diagonal(points_.x[p], geometry)
+                                  : QuadraticBSplineShape::inertia_diagonal(points_.x[p], geometry);
+      twice_per_mass += inertia.x() * C[p].col(0).squaredNorm() + inertia.y() * C[p].col(1).squaredNorm();
+    }
+    return 0.5 * points_.mass[p] * twice_per_mass;
+  });
+}
 
 // The objective stress update of C2009 eqs. 6-9 at every point, with F-bar, into the workspace;
 // on the way, the sums over the new state that the energy guard needs.
@@ -358,6 +376,17 @@ void Simulation::transfer_to_grid() {
   grid_.reset(reset_box_.united(work_.bins.reach));
   reset_box_ = work_.bins.reach;
   kernels_.points_to_grid(points_, work_.bins, gravity_, apic_, grid_);
+  if (!recording_) return;
+  // The projection's loss (docs/theory.md, "Energies"): the points' kinetic energy minus the
+  // nodes' 1/2 |p_i|^2 / m_i, before the walls add their images.
+  const double floor = mass_floor();
+  double node_energy = 0.0;
+  for_each_node(grid_.geometry, reset_box_, false, [&](int node) {
+    const double m = grid_.mass[node];
+    material_node_mass_[node] = m;
+    if (m > floor) node_energy += 0.5 * grid_.momentum[node].squaredNorm() / m;
+  });
+  step_transfer_loss_ = point_kinetic_energy(points_.v, points_.C) - node_energy;
 }
 
 void Simulation::update_grid(double dt, bool relaxing, double* out_of_balance) {
@@ -371,6 +400,17 @@ void Simulation::update_grid(double dt, bool relaxing, double* out_of_balance) {
 TransferResult Simulation::transfer_to_points(double dt, bool relaxing) {
   const bool usl = usl_ || relaxing;
   const TransferResult transfer = kernels_.grid_to_points(grid_, dt, apic_, usl, points_, work_);
+  if (recording_) {
+    // The interpolation's loss: the nodes' kinetic energy after the update and the walls, weighed
+    // by the material's own nodal masses (those of the points' weights), minus the points' new one.
+    // MUSL's remap below changes no point velocity, so it removes no kinetic energy from the
+    // account (it smooths the velocities the strain rate is taken from: the internal work).
+    double node_energy = 0.0;
+    for_each_node(grid_.geometry, reset_box_, false, [&](int node) {
+      node_energy += 0.5 * material_node_mass_[node] * grid_.velocity[node].squaredNorm();
+    });
+    step_transfer_loss_ += node_energy - point_kinetic_energy(work_.v_next, work_.C_next);
+  }
   if (!usl) {
     // MUSL: the strain rate comes from the grid velocities of the updated point momenta.
     kernels_.momentum_to_grid(points_, work_, apic_, grid_);
@@ -387,7 +427,10 @@ TransferResult Simulation::transfer_to_points(double dt, bool relaxing) {
 void Simulation::check_and_commit(double dt, const StepSums& sums, const TransferResult& transfer) {
   check_new_state(dt, sums);
   commit_new_state();
-  if (recording_) internal_work_ += sums.internal_work;
+  if (recording_) {
+    internal_work_ += sums.internal_work;
+    transfer_dissipation_ += step_transfer_loss_;
+  }
   max_speed_ = transfer.max_speed;
 }
 
@@ -427,6 +470,7 @@ void Simulation::prepare_points() {
     initial_volume_ += points_.volume0[p];
   }
   work_.resize(points_.size(), grid_.geometry);
+  material_node_mass_.assign(static_cast<std::size_t>(grid_.geometry.n_nodes()), 0.0);
   reset_box_ = NodeBox{};
   grid_.reset();
 }
@@ -495,6 +539,7 @@ void Simulation::mark_release() {
   time_ = 0.0;
   n_steps_ = 0;
   internal_work_ = 0.0;
+  transfer_dissipation_ = 0.0;
   for (auto& wall : boundaries_.walls()) wall.dissipated = wall.work = 0.0;
   boundaries_.update_active(time_);
   potential_at_release_ = 0.0;
@@ -515,6 +560,7 @@ SimulationState Simulation::state() const {
           potential_at_release_,
           elastic_at_release_,
           kinetic_at_release_,
+          transfer_dissipation_,
           total_mass_,
           initial_volume_,
           points_,
@@ -557,6 +603,7 @@ void Simulation::restore(const SimulationState& state) {
   potential_at_release_ = state.potential_at_release;
   elastic_at_release_ = state.elastic_at_release;
   kinetic_at_release_ = state.kinetic_at_release;
+  transfer_dissipation_ = state.transfer_dissipation;
   recording_ = true;
   set_release_references();
 }
@@ -581,8 +628,10 @@ Energies Simulation::energies() const {
   e.internal_work = internal_work_;
   e.plastic_dissipation = internal_work_ - (e.elastic - elastic_at_release_);
   for (const auto& wall : boundaries_.walls()) e.contact_dissipation += wall.dissipated;
+  e.transfer_dissipation = transfer_dissipation_;
   e.gravity_work = -e.potential;
-  e.residual = kinetic_at_release_ - (e.kinetic + e.potential + e.internal_work + e.contact_dissipation);
+  e.residual = kinetic_at_release_ -
+               (e.kinetic + e.potential + e.internal_work + e.contact_dissipation + e.transfer_dissipation);
   return e;
 }
 

@@ -30,8 +30,13 @@ struct Energies {           // J per metre of width
   double internal_work = 0.0;      // cumulative stress power since release (elastic + plastic)
   double plastic_dissipation = 0.0;  // internal_work - (elastic - elastic at release)
   double contact_dissipation = 0.0;  // removed by walls and base since release
+  // Kinetic energy the point-grid transfers removed since release, measured at each transfer
+  // (docs/theory.md, "Energies"): points-to-grid and grid-to-points each lose a weighted variance.
+  double transfer_dissipation = 0.0;
   double gravity_work = 0.0;         // = -potential
-  double residual = 0.0;             // energy lost by the discretisation (transfers, damping)
+  // What no account explains: kinetic at release - (kinetic + potential + internal work + contact
+  // and transfer dissipation); docs/theory.md, "Energies", derives the terms it holds.
+  double residual = 0.0;
 };
 
 // Everything a run needs to continue exactly where it was (a checkpoint's content): the points,
@@ -45,6 +50,7 @@ struct SimulationState {
   double potential_at_release = 0.0;
   double elastic_at_release = 0.0;
   double kinetic_at_release = 0.0;
+  double transfer_dissipation = 0.0;
   double total_mass = 0.0;        // kg/m, summed at release in the seeding order
   double initial_volume = 0.0;    // m2, likewise
   Points points;
@@ -140,6 +146,7 @@ class Simulation {
   double advance(bool relaxing, double* out_of_balance, long step_index);
   void reorder_points();
   double mass_floor() const;
+  double point_kinetic_energy(const std::vector<Vec2>& v, const std::vector<Mat2>& C);
   void compute_grid_velocities(double dt, bool relaxing, double* out_of_balance);
   void check_new_state(double dt, const StepSums& sums) const;
   void commit_new_state();
@@ -168,6 +175,11 @@ class Simulation {
   double potential_at_release_ = 0.0;
   double elastic_at_release_ = 0.0;
   double kinetic_at_release_ = 0.0;
+  double transfer_dissipation_ = 0.0;
+  // This step's transfer loss, added to transfer_dissipation_ once the step commits; and the
+  // nodal masses of the material alone (before the walls' images), which weigh grid-to-points.
+  double step_transfer_loss_ = 0.0;
+  std::vector<double> material_node_mass_;
   double energy_scale_ = 0.0;    // total energy at release with potential above the grid's base
   double time_step_at_release_ = 0.0;
   bool recording_ = false;       // after release: energies and wall forces are accounted
