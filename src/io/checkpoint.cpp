@@ -214,6 +214,7 @@ const std::pair<const char*, SampleField> sample_columns[] = {
     {"internal_work_J_m", [](metrics::Sample& s) -> double& { return s.energies.internal_work; }},
     {"plastic_dissipation_J_m", [](metrics::Sample& s) -> double& { return s.energies.plastic_dissipation; }},
     {"contact_dissipation_J_m", [](metrics::Sample& s) -> double& { return s.energies.contact_dissipation; }},
+    {"transfer_dissipation_J_m", [](metrics::Sample& s) -> double& { return s.energies.transfer_dissipation; }},
     {"gravity_work_J_m", [](metrics::Sample& s) -> double& { return s.energies.gravity_work; }},
     {"energy_residual_J_m", [](metrics::Sample& s) -> double& { return s.energies.residual; }},
     {"static_area_m2", [](metrics::Sample& s) -> double& { return s.static_area; }},
@@ -348,6 +349,7 @@ void write_root(hid_t file, const Checkpoint& checkpoint) {
   set_real(file, "potential_at_release_J_m", state.potential_at_release);
   set_real(file, "elastic_at_release_J_m", state.elastic_at_release);
   set_real(file, "kinetic_at_release_J_m", state.kinetic_at_release);
+  set_real(file, "transfer_dissipation_J_m", state.transfer_dissipation);
   set_real(file, "total_mass_kg_m", state.total_mass);
   set_real(file, "initial_volume_m2", state.initial_volume);
 }
@@ -628,6 +630,7 @@ Checkpoint read_content(const Reader& reader, hid_t file) {
   state.potential_at_release = reader.real(file, "/", "potential_at_release_J_m");
   state.elastic_at_release = reader.real(file, "/", "elastic_at_release_J_m");
   state.kinetic_at_release = reader.real(file, "/", "kinetic_at_release_J_m");
+  state.transfer_dissipation = reader.real(file, "/", "transfer_dissipation_J_m");
   state.total_mass = reader.real(file, "/", "total_mass_kg_m");
   state.initial_volume = reader.real(file, "/", "initial_volume_m2");
   state.points = read_points(reader, file);

@@ -210,7 +210,7 @@ void RunOutputs::write_timeseries(const metrics::Recorder& recorder) {
   const std::vector<std::string> columns = {
       "time_s", "step", "time_step_s", "front_m", "front_mass99_m", "farthest_point_m", "max_speed_m_s",
       "kinetic_J_m", "potential_J_m", "elastic_J_m", "plastic_dissipation_J_m", "contact_dissipation_J_m",
-      "gravity_work_J_m", "energy_residual_J_m", "static_area_m2", "flowing_area_m2", "total_volume_m2",
+      "transfer_dissipation_J_m", "gravity_work_J_m", "energy_residual_J_m", "static_area_m2", "flowing_area_m2", "total_volume_m2",
       "grid_mass_error"};
   std::vector<std::vector<double>> rows;
   rows.reserve(recorder.samples().size());
@@ -218,7 +218,7 @@ void RunOutputs::write_timeseries(const metrics::Recorder& recorder) {
     const auto& e = s.energies;
     rows.push_back({s.time, static_cast<double>(s.step), s.time_step, s.fronts.front, s.fronts.mass99,
                     s.fronts.farthest, s.max_speed, e.kinetic, e.potential, e.elastic, e.plastic_dissipation,
-                    e.contact_dissipation, e.gravity_work, e.residual, s.static_area, s.flowing_area, s.total_volume,
+                    e.contact_dissipation, e.transfer_dissipation, e.gravity_work, e.residual, s.static_area, s.flowing_area, s.total_volume,
                     s.grid_mass_error});
   }
   write_csv_atomically(folder_ / "timeseries.csv", columns, rows);

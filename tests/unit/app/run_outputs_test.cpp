@@ -482,7 +482,7 @@ TEST_F(TinyRun, TablesHaveTheirColumnsAndDescribeTheColumnAtRelease) {
   const std::vector<std::string> columns = {
       "time_s", "step", "time_step_s", "front_m", "front_mass99_m", "farthest_point_m", "max_speed_m_s",
       "kinetic_J_m", "potential_J_m", "elastic_J_m", "plastic_dissipation_J_m", "contact_dissipation_J_m",
-      "gravity_work_J_m", "energy_residual_J_m", "static_area_m2", "flowing_area_m2", "total_volume_m2",
+      "transfer_dissipation_J_m", "gravity_work_J_m", "energy_residual_J_m", "static_area_m2", "flowing_area_m2", "total_volume_m2",
       "grid_mass_error"};
   EXPECT_EQ(series.header, columns);
   // One row at release and one every sample_interval_s = 0.005 s up to the end: at least

@@ -62,6 +62,7 @@ Checkpoint example_checkpoint(int n_points) {
   state.potential_at_release = -123.5;
   state.elastic_at_release = nan_with_payload;
   state.kinetic_at_release = std::numeric_limits<double>::infinity();
+  state.transfer_dissipation = -marker(10, 0, 0);
   state.total_mass = 12345.678;
   state.initial_volume = 0.1125;
   auto& points = state.points;
@@ -106,7 +107,8 @@ Checkpoint example_checkpoint(int n_points) {
     s.fronts = {marker(21, k, 0), marker(21, k, 1), marker(21, k, 2)};
     s.max_speed = marker(22, k, 0);
     s.energies = {marker(23, k, 0), marker(23, k, 1), marker(23, k, 2), marker(23, k, 3),
-                  marker(23, k, 4), marker(23, k, 5), marker(23, k, 6), -marker(23, k, 7)};
+                  marker(23, k, 4), marker(23, k, 5), marker(23, k, 6), marker(23, k, 7),
+                  -marker(23, k, 8)};
     s.static_area = marker(24, k, 0);
     s.flowing_area = marker(24, k, 1);
     s.total_volume = marker(24, k, 2);
@@ -147,6 +149,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_TRUE(same_bits(s.potential_at_release, t.potential_at_release));
   EXPECT_TRUE(same_bits(s.elastic_at_release, t.elastic_at_release));
   EXPECT_TRUE(same_bits(s.kinetic_at_release, t.kinetic_at_release));
+  EXPECT_TRUE(same_bits(s.transfer_dissipation, t.transfer_dissipation));
   EXPECT_TRUE(same_bits(s.total_mass, t.total_mass));
   EXPECT_TRUE(same_bits(s.initial_volume, t.initial_volume));
   ASSERT_EQ(s.points.size(), t.points.size());
@@ -214,6 +217,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_TRUE(same_bits(u.energies.internal_work, v.energies.internal_work));
     EXPECT_TRUE(same_bits(u.energies.plastic_dissipation, v.energies.plastic_dissipation));
     EXPECT_TRUE(same_bits(u.energies.contact_dissipation, v.energies.contact_dissipation));
+    EXPECT_TRUE(same_bits(u.energies.transfer_dissipation, v.energies.transfer_dissipation));
     EXPECT_TRUE(same_bits(u.energies.gravity_work, v.energies.gravity_work));
     EXPECT_TRUE(same_bits(u.energies.residual, v.energies.residual));
     EXPECT_TRUE(same_bits(u.static_area, v.static_area));
