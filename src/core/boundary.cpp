@@ -215,21 +215,25 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
     if (dt > 0.0) state.normal_force = total_push / dt;
     if (!record) continue;
     state.work += total_push * state.wall.normal_velocity;
-    // Energy the wall removed from the real material: minus the work of its impulse on each node,
-    // J = m v_after - (p + dt f), over the step's mean velocity (v_old + v_after) / 2, as the
-    // internal work takes the mean stress (trapezoidal). The kinetic energy before the wall minus
-    // after (0.5 |p + dt f|^2 / m - 0.5 m |v_after|^2, the impulse over (v_before + v_after) / 2)
-    // would also charge the gravity impulse dt f the wall takes back from material at rest on it,
-    // 0.5 (dt f)^2 / m a step, which the potential never gave (docs/robustness.md, "Stability
-    // suite": a standing column accrued 5 times the gravity work); with v_old both agree to first
-    // order for an impact and the account vanishes at rest.
+    // Energy the wall removed from the real material: on each node the kinetic energy it lost in
+    // the step beyond the work of the node's own force dt f over the end velocity,
+    // 0.5 m |v_old|^2 - 0.5 m |v_after|^2 + dt f . v_after, v_old = p / m, v_after after the wall.
+    // The end velocity because the potential and the internal work take it (x' = x + dt v',
+    // the strain rate of v'): with the wall's impulse over the mean velocity (v_old + v_after) / 2
+    // instead, the two accounts differ by dt f . (v_old - v_after) / 2 on the wall nodes, where
+    // v_old, the points' projection, still moves into the wall, and that difference does not fall
+    // with dt (docs/theory.md, "Energies"; -7 % of the gravity work for a column one cell from
+    // the end wall). At rest (v_old = v_after) the account is zero: the kinetic energy before
+    // the wall, 0.5 |p + dt f|^2 / m, in place of 0.5 m |v_old|^2 would charge 0.5 (dt f)^2 / m a
+    // step, the gravity impulse the wall takes back (docs/robustness.md, "Stability suite").
     double removed = 0.0;
     for (const auto& contact : step.contacts) {
       for (const auto& node : contact.nodes) {
         if (node.mass <= 0.0) continue;
         const Vec2& v_after = grid.velocity[node.node];
-        const Vec2 impulse_taken = node.momentum - node.mass * v_after;
-        removed += 0.5 * impulse_taken.dot(node.old_momentum / node.mass + v_after);
+        const Vec2 v_old = node.old_momentum / node.mass;
+        const Vec2 force_impulse = node.momentum - node.old_momentum;
+        removed += 0.5 * node.mass * (v_old.squaredNorm() - v_after.squaredNorm()) + force_impulse.dot(v_after);
       }
     }
     state.dissipated += removed;
