@@ -85,6 +85,7 @@ domain::Scene scene_of(const StabilityCase& c) {
 
 struct Extremes {
   double residual_ratio = 0.0;   // max |residual| / max(gravity work so far, floor)
+  double unaccounted_ratio = 0.0;  // the same for residual + transfer dissipation (no transfer account)
   double energy_rise = 0.0;      // max created energy / energy at release
   double gravity_work = 0.0;     // at the end of the window, J/m
   double floor = 0.0;            // J/m
@@ -126,8 +127,9 @@ void run_case(const StabilityCase& c, Extremes& worst) {
 
   // Energy created, as the guard measures it (solver.energy_rise_limit): kinetic + potential +
   // internal work - kinetic at release - wall work. With no moving wall, -residual equals that
-  // plus the contact dissipation (Energies: residual = K0 - (K + P + W_int + D_contact)), so the
-  // guard's measure is -residual - contact_dissipation, asserted here from energies() alone.
+  // plus the contact and transfer dissipations (Energies: residual = K0 - (K + P + W_int +
+  // D_contact + D_transfer)), so the guard's measure is -residual - D_contact - D_transfer,
+  // asserted here from energies() alone.
   const double rise_limit = 0.01;
   ASSERT_EQ(scene.config.solver.energy_rise_limit, rise_limit);
 
@@ -158,10 +160,13 @@ void run_case(const StabilityCase& c, Extremes& worst) {
       largest_gravity_work = std::max(largest_gravity_work, e.gravity_work);
       worst.residual_ratio =
           std::max(worst.residual_ratio, std::abs(e.residual) / std::max(largest_gravity_work, worst.floor));
+      worst.unaccounted_ratio = std::max(worst.unaccounted_ratio, std::abs(e.residual + e.transfer_dissipation) /
+                                                                      std::max(largest_gravity_work, worst.floor));
       double wall_work = 0.0;
       for (const auto& wall : simulation.walls()) wall_work += wall.work;
       ASSERT_EQ(wall_work, 0.0) << "no wall of the step collapse moves";
-      worst.energy_rise = std::max(worst.energy_rise, (-e.residual - e.contact_dissipation) / energy_at_release);
+      worst.energy_rise = std::max(
+          worst.energy_rise, (-e.residual - e.contact_dissipation - e.transfer_dissipation) / energy_at_release);
     }
   } catch (const core::SimulationError& error) {
     FAIL() << "a guard stopped the run after " << worst.steps << " steps: " << error.what();
@@ -171,12 +176,22 @@ void run_case(const StabilityCase& c, Extremes& worst) {
   const double residual_at_end = at_end.residual / std::max(largest_gravity_work, worst.floor);
   ASSERT_EQ(simulation.points().size(), n_points);
 
-  char row[320];
+  // The affine kinetic energy the points hold at the end, 1/2 m_p tr(C_p D_p C_p^T) with D_p = h^2/4 I
+  // for quadratic B-splines (Jiang et al. 2015, eq. 23): the transfer account counts it as the
+  // points' (docs/theory.md, "Energies"), Energies::kinetic does not, so the residual holds it.
+  double affine_energy = 0.0;
+  for (std::size_t p = 0; p < n_points; ++p) {
+    affine_energy += 0.5 * points.mass[p] * 0.25 * h * h * points.C[p].squaredNorm();
+  }
+
+  char row[400];
   std::snprintf(row, sizeof row,
-                "| %s | %.3g | %.0f | %ld | %.2f | %.3g | %.2f %% | %.2f %% | %.3g | %.3g | %.3f %% |", c.name.c_str(), h,
-                p_wave_speed, worst.steps, c.window, worst.gravity_work / worst.floor, 100.0 * worst.residual_ratio,
-                100.0 * residual_at_end, at_end.plastic_dissipation / worst.floor,
-                at_end.contact_dissipation / worst.floor, 100.0 * worst.energy_rise);
+                "| %s | %.3g | %.0f | %ld | %.2f | %.3g | %.2f %% | %.3g | %.2f %% | %.2f %% | %.3g | %.3g | %.3g | %.3f %% |",
+                c.name.c_str(), h, p_wave_speed, worst.steps, c.window, worst.gravity_work / worst.floor,
+                100.0 * worst.unaccounted_ratio, at_end.transfer_dissipation / worst.floor,
+                100.0 * worst.residual_ratio, 100.0 * residual_at_end, affine_energy / worst.floor,
+                at_end.plastic_dissipation / worst.floor, at_end.contact_dissipation / worst.floor,
+                100.0 * worst.energy_rise);
   std::cout << row << std::endl;
   ::testing::Test::RecordProperty("residual_over_gravity_work", std::to_string(worst.residual_ratio));
   ::testing::Test::RecordProperty("energy_rise_over_energy_at_release", std::to_string(worst.energy_rise));
