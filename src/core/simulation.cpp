@@ -302,9 +302,9 @@ void Simulation::check_new_state(double dt, const StepSums& sums) const {
   // Energy created: the material's energy (kinetic + potential + elastic + plastically dissipated,
   // whose last two add up to the elastic energy at release plus the internal work) above its
   // value at release plus the work of the moving walls. Gravity is in the potential.
-  // The kinetic energy the walls remove is left out: a wall is an external body that takes energy
-  // (never gives it, unless it moves), and the explicit step's contact account overstates that
-  // loss for material at rest on a wall by 0.5 (dt f)^2 / m a step (docs/theory.md, "Guards").
+  // The kinetic energy the walls and the transfers remove is left out: a wall is an external body
+  // that takes energy (never gives it, unless it moves), and each transfer's loss is a weighted
+  // variance, never negative (docs/theory.md, "Guards", "Energies").
   double wall_work = 0.0;
   for (const auto& wall : boundaries_.walls()) wall_work += wall.work;
   const double material_energy = sums.kinetic + sums.potential + internal_work_ + sums.internal_work;
