@@ -8,7 +8,8 @@ include(GoogleTest)
 set(RUNOUT_TEST_DEFINITIONS
   RUNOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RUNOUT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  RUNOUT_EXE="$<TARGET_FILE:runout>")
+  RUNOUT_EXE="$<TARGET_FILE:runout>"
+  RUNOUT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 
 foreach(layer unit verification validation regression)
   file(GLOB modules LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${layer}

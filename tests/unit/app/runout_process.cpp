@@ -27,9 +27,14 @@ fs::path unique_temporary(const std::string& label) {
 }  // namespace
 
 ProcessResult run_runout(const std::vector<std::string>& arguments, const fs::path& working_folder, double timeout_s) {
+  return run_program(RUNOUT_EXE, arguments, working_folder, timeout_s);
+}
+
+ProcessResult run_program(const fs::path& program, const std::vector<std::string>& arguments,
+                          const fs::path& working_folder, double timeout_s) {
   const fs::path out_file = unique_temporary("stdout");
   const fs::path err_file = unique_temporary("stderr");
-  std::vector<std::string> argv_text{RUNOUT_EXE};
+  std::vector<std::string> argv_text{program.string()};
   argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
   std::vector<char*> argv;
   for (auto& text : argv_text) argv.push_back(text.data());

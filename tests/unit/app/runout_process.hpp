@@ -20,6 +20,9 @@ struct ProcessResult {
 // (status 128 + SIGKILL), so a hang fails the test instead of stalling the suite.
 ProcessResult run_runout(const std::vector<std::string>& arguments, const std::filesystem::path& working_folder,
                          double timeout_s = 120.0);
+// The same for any program (e.g. mpirun starting runout).
+ProcessResult run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments,
+                          const std::filesystem::path& working_folder, double timeout_s = 120.0);
 
 // A fresh folder for one test, removed with everything in it when the test ends.
 class ScratchFolder {

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,28 @@ TEST(Study, AnInterruptedStudyResumesToTheSameNumbers) {
   for (const char* id : {"size_1", "size_2"}) {
     EXPECT_EQ(numbers_of(scratch / "whole" / "cases" / id), numbers_of(scratch / "cut" / "cases" / id)) << id;
   }
+}
+
+// Under mpirun the two ranks share the cases (each runs some: study_case.json says which) and
+// every case ends with the numbers of the one-process study, bit for bit: a case's result does
+// not depend on where it ran.
+TEST(Study, TwoMpiRanksShareTheCasesAndGiveTheNumbersOfOne) {
+  if (!fs::exists(RUNOUT_MPIEXEC)) GTEST_SKIP() << "no mpirun (" << RUNOUT_MPIEXEC << ")";
+  ScratchFolder scratch("study_mpi");
+  write_whole_file(scratch / "tiny.toml", study_text());
+  const auto one = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "one").string()}, scratch.path());
+  ASSERT_EQ(one.exit_status, 0) << one.err;
+  const auto two = testing::run_program(RUNOUT_MPIEXEC,
+                                        {"-n", "2", "--oversubscribe", RUNOUT_EXE, "study", (scratch / "tiny.toml").string(),
+                                         "-o", (scratch / "two").string()},
+                                        scratch.path(), 300.0);
+  ASSERT_EQ(two.exit_status, 0) << two.out << two.err;
+  std::set<int> ranks;
+  for (const auto& [id, overrides] : expected_cases) {
+    EXPECT_EQ(numbers_of(scratch / "one" / "cases" / id), numbers_of(scratch / "two" / "cases" / id)) << id;
+    ranks.insert(json::parse(read_whole_file(scratch / "two" / "cases" / id / "study_case.json")).at("rank").get<int>());
+  }
+  EXPECT_EQ(ranks, (std::set<int>{0, 1}));
 }
 
 struct BadStudy {
