@@ -288,7 +288,7 @@ int run(const RunOptions& options) {
     checkpoint.written_utc = utc_now();
     checkpoint.status = run_status;
     checkpoint.stop_reason = reason;
-    checkpoint.simulation = simulation.state();
+    checkpoint.simulation = simulation.state_without_points();  // the points are written from the simulation
     checkpoint.relaxation = relaxation;
     checkpoint.samples = recorder.samples();
     checkpoint.initial_mass = recorder.initial_mass();
@@ -297,7 +297,7 @@ int run(const RunOptions& options) {
     checkpoint.next_frame_time = schedule.next_frame;
     checkpoint.next_checkpoint_time = schedule.next_checkpoint;
     checkpoint.outputs = outputs.written();
-    io::write_checkpoint(checkpoint_file, checkpoint);
+    io::write_checkpoint(checkpoint_file, checkpoint, simulation.points());
   };
   if (resuming) {
     recorder.restore(resumed->samples, resumed->initial_mass, resumed->initial_volume);

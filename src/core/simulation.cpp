@@ -194,12 +194,21 @@ double Simulation::point_kinetic_energy(const std::vector<Vec2>& v, const std::v
   });
 }
 
+int Simulation::fbar_cell(const Vec2& x) const {
+  return std::clamp(grid_.geometry.cell_of(x), 0, grid_.geometry.n_cells() - 1);
+}
+
+Mat2 Simulation::deformation_increment(std::size_t p, double dt) const {
+  const Mat2 dF = Mat2::Identity() + dt * work_.velocity_gradient[p];
+  if (!fbar_) return dF;
+  const int cell = fbar_cell(points_.x[p]);
+  return fbar(dF, work_.cell_volume_change[cell] / work_.cell_volume[cell]);
+}
+
 // The objective stress update of C2009 eqs. 6-9 at every point, with F-bar, into the workspace;
 // on the way, the sums over the new state that the energy guard needs.
 Simulation::StepSums Simulation::update_stress(double dt) {
   const auto& L = work_.velocity_gradient;
-  const auto& geometry = grid_.geometry;
-  const auto cell_index = [&](const Vec2& x) { return std::clamp(geometry.cell_of(x), 0, geometry.n_cells() - 1); };
   if (fbar_) {
     // Each strip owns its cells, so the strips sum in parallel, each in point order.
     const PointBins& bins = work_.bins;
@@ -207,14 +216,14 @@ Simulation::StepSums Simulation::update_stress(double dt) {
     for (int s = 0; s < bins.n_strips; ++s) {
       for (std::int32_t k = bins.begin[s]; k < bins.begin[s + 1]; ++k) {
         const std::int32_t p = bins.points[k];
-        const int cell = cell_index(points_.x[p]);
+        const int cell = fbar_cell(points_.x[p]);
         work_.cell_volume[cell] = 0.0;
         work_.cell_volume_change[cell] = 0.0;
       }
       for (std::int32_t k = bins.begin[s]; k < bins.begin[s + 1]; ++k) {
         const std::int32_t p = bins.points[k];
         const Mat2 dF = Mat2::Identity() + dt * L[p];
-        const int cell = cell_index(points_.x[p]);
+        const int cell = fbar_cell(points_.x[p]);
         const double volume = points_.volume(p);
         work_.cell_volume[cell] += volume;
         work_.cell_volume_change[cell] += volume * dF.determinant();
@@ -224,14 +233,9 @@ Simulation::StepSums Simulation::update_stress(double dt) {
   std::atomic<std::int64_t> inverted{-1};
   StepSums sums;
   sums.internal_work = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
-    Mat2 dF = Mat2::Identity() + dt * L[p];
-    if (fbar_) {
-      const int cell = cell_index(points_.x[p]);
-      dF = fbar(dF, work_.cell_volume_change[cell] / work_.cell_volume[cell]);
-    }
+    const Mat2 dF = deformation_increment(p, dt);
     if (!(dF.determinant() > 0.0)) {
       inverted = static_cast<std::int64_t>(p);
-      work_.F_next[p] = points_.F[p];
       work_.sigma_next[p] = points_.sigma[p];
       work_.eps_p_next[p] = points_.eps_p[p];
       return 0.0;
@@ -240,10 +244,10 @@ Simulation::StepSums Simulation::update_stress(double dt) {
     const MaterialState rotated{rotate(points_.sigma[p], increment.rotation), points_.eps_p[p]};
     const auto& model = scene_.materials[active_material(p)].model;
     const MaterialState updated = update(model, rotated, increment.d_eps);
-    work_.F_next[p] = dF * points_.F[p];
+    const Mat2 F_next = dF * points_.F[p];
     work_.sigma_next[p] = updated.sigma;
     work_.eps_p_next[p] = updated.eps_p;
-    const double volume = points_.volume0[p] * work_.F_next[p].determinant();
+    const double volume = points_.volume0[p] * F_next.determinant();
     return volume * 0.5 * contract(rotated.sigma + updated.sigma, increment.d_eps);
   });
   if (inverted >= 0) {
@@ -256,7 +260,7 @@ Simulation::StepSums Simulation::update_stress(double dt) {
     return 0.5 * points_.mass[p] * work_.v_next[p].squaredNorm();
   });
   sums.potential = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
-    return potential_of(work_.x_next[p], points_.mass[p]);
+    return potential_of(next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt), points_.mass[p]);
   }) - potential_at_release_;
   return sums;
 }
@@ -269,7 +273,7 @@ void Simulation::check_new_state(double dt, const StepSums& sums) const {
   std::int64_t non_finite = n, outside = n;
 #pragma omp parallel for schedule(static) reduction(min : non_finite, outside) if (worth_parallel(points_.size()))
   for (std::int64_t p = 0; p < n; ++p) {
-    const Vec2& x = work_.x_next[p];
+    const Vec2 x = next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt);
     const Sym3& s = work_.sigma_next[p];
     const bool finite = std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(work_.v_next[p].x()) &&
                         std::isfinite(work_.v_next[p].y()) && std::isfinite(s.xx) && std::isfinite(s.zz) &&
@@ -283,7 +287,7 @@ void Simulation::check_new_state(double dt, const StepSums& sums) const {
                           " s: the step is unstable; lower solver.cfl (or remove solver.debug_time_step_s)");
   }
   if (outside < n) {
-    const Vec2& x = work_.x_next[outside];
+    const Vec2 x = next_position(grid_.geometry, points_.x[outside], work_.v_next[outside], dt);
     std::ostringstream text;
     text << describe_point(points_, outside, scene_.materials) << " would leave the grid at t = " << time_
          << " s (moving to x = " << x.x() << ", z = " << x.y()
@@ -324,11 +328,16 @@ void Simulation::check_new_state(double dt, const StepSums& sums) const {
   }
 }
 
-void Simulation::commit_new_state() {
-  std::swap(points_.x, work_.x_next);
+void Simulation::commit_new_state(double dt) {
+  // F first: its increment's F-bar cell is found at the old position.
+  const auto n = static_cast<std::int64_t>(points_.size());
+#pragma omp parallel for schedule(static) if (worth_parallel(points_.size()))
+  for (std::int64_t p = 0; p < n; ++p) {
+    points_.F[p] = deformation_increment(p, dt) * points_.F[p];
+    points_.x[p] = next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt);
+  }
   std::swap(points_.v, work_.v_next);
   std::swap(points_.C, work_.C_next);
-  std::swap(points_.F, work_.F_next);
   std::swap(points_.sigma, work_.sigma_next);
   std::swap(points_.eps_p, work_.eps_p_next);
 }
@@ -364,7 +373,7 @@ void Simulation::reorder_points() {
   for (std::size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
   std::vector<std::int32_t>& order = bins.points;
   for (std::int32_t p = 0; p < n; ++p) order[count[key[p]]++] = p;
-  permute(points_, order, {work_.x_next, work_.C_next, work_.sigma_next, work_.eps_p_next, key});
+  permute(points_, order, {work_.v_next, work_.C_next, work_.sigma_next, work_.eps_p_next, key});
 }
 
 void Simulation::bin_points(long step_index) {
@@ -397,9 +406,9 @@ void Simulation::update_grid(double dt, bool relaxing, double* out_of_balance) {
   compute_grid_velocities(dt, relaxing, out_of_balance);
 }
 
-TransferResult Simulation::transfer_to_points(double dt, bool relaxing) {
+TransferResult Simulation::transfer_to_points(bool relaxing) {
   const bool usl = usl_ || relaxing;
-  const TransferResult transfer = kernels_.grid_to_points(grid_, dt, apic_, usl, points_, work_);
+  const TransferResult transfer = kernels_.grid_to_points(grid_, apic_, usl, points_, work_);
   if (recording_) {
     // The interpolation's loss: the nodes' kinetic energy after the update and the walls, weighed
     // by the material's own nodal masses (those of the points' weights), minus the points' new one.
@@ -426,7 +435,7 @@ TransferResult Simulation::transfer_to_points(double dt, bool relaxing) {
 
 void Simulation::check_and_commit(double dt, const StepSums& sums, const TransferResult& transfer) {
   check_new_state(dt, sums);
-  commit_new_state();
+  commit_new_state(dt);
   if (recording_) {
     internal_work_ += sums.internal_work;
     transfer_dissipation_ += step_transfer_loss_;
@@ -451,7 +460,7 @@ double Simulation::advance(bool relaxing, double* out_of_balance, long step_inde
   lap(&PhaseTimes::to_grid);
   update_grid(dt, relaxing, out_of_balance);
   lap(&PhaseTimes::grid);
-  const TransferResult transfer = transfer_to_points(dt, relaxing);
+  const TransferResult transfer = transfer_to_points(relaxing);
   lap(&PhaseTimes::to_points);
   const StepSums sums = update_stress(dt);
   lap(&PhaseTimes::stress);
@@ -551,6 +560,12 @@ void Simulation::mark_release() {
 }
 
 SimulationState Simulation::state() const {
+  SimulationState state = state_without_points();
+  state.points = points_;
+  return state;
+}
+
+SimulationState Simulation::state_without_points() const {
   if (!recording_) throw std::logic_error("Simulation::state() before form_initial_state()");
   return {time_,
           n_steps_,
@@ -563,7 +578,7 @@ SimulationState Simulation::state() const {
           transfer_dissipation_,
           total_mass_,
           initial_volume_,
-          points_,
+          {},
           boundaries_.walls()};
 }
 

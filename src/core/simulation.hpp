@@ -111,6 +111,9 @@ class Simulation {
   // The state after release, to checkpoint; restore() continues from it instead of
   // form_initial_state() (the scene must be the one the state came from: same points and walls).
   SimulationState state() const;
+  // The same without the points (state().points stays empty), for a checkpoint written beside
+  // points() instead of a copy of them (io::write_checkpoint with points).
+  SimulationState state_without_points() const;
   void restore(const SimulationState& state);
   double total_mass() const { return total_mass_; }
   // The material whose law a point follows now (its own, or the weak base layer's).
@@ -134,7 +137,7 @@ class Simulation {
   void bin_points(long step_index);                  // reorder by cell now and then; strips
   void transfer_to_grid();                           // reset the reached nodes; points-to-grid
   void update_grid(double dt, bool relaxing, double* out_of_balance);  // walls, velocities
-  TransferResult transfer_to_points(double dt, bool relaxing);         // and MUSL's second pass
+  TransferResult transfer_to_points(bool relaxing);                    // and MUSL's second pass
   StepSums update_stress(double dt);                 // F-bar, objective update, return mapping
   void check_and_commit(double dt, const StepSums& sums, const TransferResult& transfer);
 
@@ -148,8 +151,13 @@ class Simulation {
   double mass_floor() const;
   double point_kinetic_energy(const std::vector<Vec2>& v, const std::vector<Mat2>& C);
   void compute_grid_velocities(double dt, bool relaxing, double* out_of_balance);
+  // The cell whose F-bar average applies at x, and the step's deformation increment at point p
+  // (after update_stress has summed the cells): the stress update and the commit both take it
+  // from here, so that the deformation gradient kept is the one the stress saw, bit for bit.
+  int fbar_cell(const Vec2& x) const;
+  Mat2 deformation_increment(std::size_t p, double dt) const;
   void check_new_state(double dt, const StepSums& sums) const;
-  void commit_new_state();
+  void commit_new_state(double dt);
   void mark_release();
   double potential_of(const Vec2& x, double mass) const { return -mass * gravity_.dot(x); }
 

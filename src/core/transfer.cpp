@@ -44,12 +44,10 @@ void PointBins::build(const std::vector<Vec2>& x, const GridGeometry& grid) {
 
 void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
   velocity_gradient.assign(n_points, Mat2::Zero());
-  x_next.assign(n_points, Vec2::Zero());
   cell_volume.assign(static_cast<std::size_t>(grid.n_cells()), 0.0);
   cell_volume_change.assign(static_cast<std::size_t>(grid.n_cells()), 0.0);
   v_next.assign(n_points, Vec2::Zero());
   C_next.assign(n_points, Mat2::Zero());
-  F_next.assign(n_points, Mat2::Identity());
   sigma_next.assign(n_points, Sym3{});
   eps_p_next.assign(n_points, 0.0);
   cell_count.assign(static_cast<std::size_t>(grid.n_cells()) + PointBins::strip_width * grid.n_cells_z + 1, 0);
@@ -116,7 +114,7 @@ void momentum_to_grid(const Points& points, const Workspace& work, bool apic, Gr
 }
 
 template <class Shape>
-TransferResult grid_to_points(const Grid& grid, double dt, bool apic, bool with_gradient, const Points& points,
+TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, const Points& points,
                               Workspace& work) {
   const double inertia_inverse = Shape::inertia_inverse(grid.geometry.cell_size);
   const auto n = static_cast<std::int64_t>(points.size());
@@ -135,7 +133,6 @@ TransferResult grid_to_points(const Grid& grid, double dt, bool apic, bool with_
     work.v_next[p] = v;
     work.C_next[p] = apic ? (Shape::is_linear ? L : Mat2(inertia_inverse * B)) : Mat2::Zero();
     if (with_gradient) work.velocity_gradient[p] = L;
-    work.x_next[p] = grid.geometry.kept_off_walls(points.x[p] + dt * v);
     max_speed_squared = std::max(max_speed_squared, v.squaredNorm());
   }
   return {std::sqrt(max_speed_squared)};

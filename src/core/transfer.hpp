@@ -35,13 +35,14 @@ struct PointBins {
 
 // Per-step scratch arrays, sized once (no allocation in the time loop). A step writes the new
 // point state here and swaps it in only once the step has passed every check, so a failed step
-// leaves the points as they were (the last good state, to checkpoint).
+// leaves the points as they were (the last good state, to checkpoint). The new positions and
+// deformation gradients are not stored: they follow from the old ones and this workspace
+// (next_position; Simulation's deformation increment), so the guards and the commit compute them
+// again, 48 bytes a point fewer (docs/performance.md, "Memory per point").
 struct Workspace {
   std::vector<Mat2> velocity_gradient;     // L = grad v at each point, 1/s
-  std::vector<Vec2> x_next;                // positions after this step
   std::vector<Vec2> v_next;
   std::vector<Mat2> C_next;
-  std::vector<Mat2> F_next;
   std::vector<Sym3> sigma_next;
   std::vector<double> eps_p_next;
   std::vector<std::int32_t> cell_count;    // reordering the points by cell: a counting sort
@@ -56,6 +57,12 @@ struct Workspace {
 // the same total for any thread count.
 inline constexpr std::size_t reduction_block = 1024;
 
+// A point's position after a step of dt at its new velocity: the one formula the guards and the
+// commit share, so that the position checked is bit for bit the position kept.
+inline Vec2 next_position(const GridGeometry& grid, const Vec2& x, const Vec2& v_next, double dt) {
+  return grid.kept_off_walls(x + dt * v_next);
+}
+
 struct TransferResult {
   double max_speed = 0.0;    // largest point speed after the step, m/s
 };
@@ -65,9 +72,9 @@ struct Kernels {
   void (*points_to_grid)(const Points& points, const PointBins& bins, const Vec2& gravity, bool apic, Grid& grid);
   // MUSL's second transfer: momentum only, from the updated point velocities (v_next, C_next).
   void (*momentum_to_grid)(const Points& points, const Workspace& work, bool apic, Grid& grid);
-  // Velocities, the APIC matrix and the next positions into the workspace (v_next, C_next,
-  // x_next); the velocity gradient too when `with_gradient` (USL).
-  TransferResult (*grid_to_points)(const Grid& grid, double dt, bool apic, bool with_gradient, const Points& points,
+  // Velocities and the APIC matrix into the workspace (v_next, C_next); the velocity gradient
+  // too when `with_gradient` (USL).
+  TransferResult (*grid_to_points)(const Grid& grid, bool apic, bool with_gradient, const Points& points,
                                    Workspace& work);
   // The velocity gradient alone (MUSL), at the points' current positions.
   void (*velocity_gradient)(const Grid& grid, const Points& points, Workspace& work);

@@ -137,30 +137,54 @@ void set_text(hid_t object, const char* name, const std::string& value) {
   check(H5Awrite(attribute, type, &text), std::string("cannot write attribute ") + name);
 }
 
-// A rows x columns array (1-D when columns == 1), row-major, in chunks of at most 1 MiB each with a
-// Fletcher-32 checksum (a zero-row dataset cannot be chunked and holds nothing to check).
-template <class T>
-void write_array(hid_t parent, const char* name, const std::vector<T>& values, hsize_t columns,
+// A rows x columns table, row-major, in chunks of at most 1 MiB each with a Fletcher-32 checksum
+// (a zero-row dataset cannot be chunked and holds nothing to check). `fill(first, count, out)`
+// writes rows first .. first + count - 1 into out (count * columns values): the table passes
+// through one chunk-sized buffer, chunk by chunk, so that writing a field of the points never
+// holds a second copy of it (docs/performance.md, "Memory per point").
+template <class T, class Fill>
+void write_table(hid_t parent, const char* name, hsize_t rows, hsize_t columns, Fill&& fill,
                  const std::string& units = "", const std::string& column_names = "") {
-  const hsize_t rows = values.size() / columns;
   const int rank = columns == 1 ? 1 : 2;
   const hsize_t dims[2] = {rows, columns};
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, std::string("dataspace of ") + name);
   Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "dataset properties");
+  constexpr hsize_t chunk_bytes = 1 << 20;
+  const hsize_t chunk_rows = std::clamp<hsize_t>(chunk_bytes / (columns * sizeof(T)), 1, std::max<hsize_t>(rows, 1));
   if (rows > 0) {
-    constexpr hsize_t chunk_bytes = 1 << 20;
-    const hsize_t chunk[2] = {std::clamp<hsize_t>(chunk_bytes / (columns * sizeof(T)), 1, rows), columns};
+    const hsize_t chunk[2] = {chunk_rows, columns};
     check(H5Pset_chunk(properties, rank, chunk), "chunked layout");
     check(H5Pset_fletcher32(properties), "Fletcher-32 filter");
   }
   Handle dataset(H5Dcreate2(parent, name, Stored<T>::file(), space, H5P_DEFAULT, properties, H5P_DEFAULT), H5Dclose,
                  std::string("cannot create dataset ") + name);
   if (rows > 0) {
-    check(H5Dwrite(dataset, Stored<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-          std::string("cannot write dataset ") + name);
+    std::vector<T> buffer(std::min(rows, chunk_rows) * columns);
+    for (hsize_t first = 0; first < rows; first += chunk_rows) {
+      const hsize_t count = std::min(chunk_rows, rows - first);
+      fill(first, count, buffer.data());
+      const hsize_t start[2] = {first, 0};
+      const hsize_t block[2] = {count, columns};
+      check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, block, nullptr), "hyperslab");
+      Handle memory(H5Screate_simple(rank, block, nullptr), H5Sclose, std::string("memory dataspace of ") + name);
+      check(H5Dwrite(dataset, Stored<T>::memory(), memory, space, H5P_DEFAULT, buffer.data()),
+            std::string("cannot write dataset ") + name);
+    }
   }
   if (!units.empty()) set_text(dataset, "units", units);
   if (!column_names.empty()) set_text(dataset, "columns", column_names);
+}
+
+// A table whose rows are the values (columns == 1) or consecutive groups of `columns` values.
+template <class T>
+void write_array(hid_t parent, const char* name, const std::vector<T>& values, hsize_t columns,
+                 const std::string& units = "", const std::string& column_names = "") {
+  write_table<T>(
+      parent, name, values.size() / columns, columns,
+      [&](hsize_t first, hsize_t count, T* out) {
+        std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(first * columns), count * columns, out);
+      },
+      units, column_names);
 }
 
 void write_texts(hid_t parent, const char* name, const std::vector<std::string>& values) {
@@ -177,25 +201,36 @@ void write_texts(hid_t parent, const char* name, const std::vector<std::string>&
   }
 }
 
-std::vector<double> flatten(const std::vector<Vec2>& values) {
-  std::vector<double> flat;
-  flat.reserve(2 * values.size());
-  for (const auto& value : values) flat.insert(flat.end(), {value.x(), value.y()});
-  return flat;
+// The rows of a field of the points, for write_table.
+void write_vectors(hid_t parent, const char* name, const std::vector<Vec2>& values, const std::string& units) {
+  write_table<double>(parent, name, values.size(), 2, [&](hsize_t first, hsize_t count, double* out) {
+    for (hsize_t k = first; k < first + count; ++k, out += 2) {
+      out[0] = values[k].x();
+      out[1] = values[k].y();
+    }
+  }, units, "x z");
 }
 
-std::vector<double> flatten(const std::vector<Mat2>& values) {  // row-major: xx, xz, zx, zz
-  std::vector<double> flat;
-  flat.reserve(4 * values.size());
-  for (const auto& value : values) flat.insert(flat.end(), {value(0, 0), value(0, 1), value(1, 0), value(1, 1)});
-  return flat;
+void write_matrices(hid_t parent, const char* name, const std::vector<Mat2>& values, const std::string& units) {
+  write_table<double>(parent, name, values.size(), 4, [&](hsize_t first, hsize_t count, double* out) {
+    for (hsize_t k = first; k < first + count; ++k, out += 4) {  // row-major: xx, xz, zx, zz
+      out[0] = values[k](0, 0);
+      out[1] = values[k](0, 1);
+      out[2] = values[k](1, 0);
+      out[3] = values[k](1, 1);
+    }
+  }, units, "xx xz zx zz");
 }
 
-std::vector<double> flatten(const std::vector<Sym3>& values) {  // xx, zz, xz, yy as in Sym3 and the frames
-  std::vector<double> flat;
-  flat.reserve(4 * values.size());
-  for (const auto& value : values) flat.insert(flat.end(), {value.xx, value.zz, value.xz, value.yy});
-  return flat;
+void write_stresses(hid_t parent, const char* name, const std::vector<Sym3>& values, const std::string& units) {
+  write_table<double>(parent, name, values.size(), 4, [&](hsize_t first, hsize_t count, double* out) {
+    for (hsize_t k = first; k < first + count; ++k, out += 4) {  // xx, zz, xz, yy as in Sym3 and the frames
+      out[0] = values[k].xx;
+      out[1] = values[k].zz;
+      out[2] = values[k].xz;
+      out[3] = values[k].yy;
+    }
+  }, units, "xx zz xz yy");
 }
 
 // The Recorder's samples as columns named as in timeseries.csv (plus internal work, which the CSV
@@ -225,14 +260,14 @@ const std::pair<const char*, SampleField> sample_columns[] = {
 
 void write_points(hid_t file, const core::Points& points) {
   Handle group = create_group(file, "points");
-  write_array(group, "x", flatten(points.x), 2, "m", "x z");
-  write_array(group, "x_start", flatten(points.x_start), 2, "m", "x z");
-  write_array(group, "v", flatten(points.v), 2, "m/s", "x z");
-  write_array(group, "C", flatten(points.C), 4, "1/s", "xx xz zx zz");
-  write_array(group, "F", flatten(points.F), 4, "1", "xx xz zx zz");
+  write_vectors(group, "x", points.x, "m");
+  write_vectors(group, "x_start", points.x_start, "m");
+  write_vectors(group, "v", points.v, "m/s");
+  write_matrices(group, "C", points.C, "1/s");
+  write_matrices(group, "F", points.F, "1");
   write_array(group, "mass", points.mass, 1, "kg/m");
   write_array(group, "volume0", points.volume0, 1, "m2");
-  write_array(group, "sigma", flatten(points.sigma), 4, "Pa", "xx zz xz yy");
+  write_stresses(group, "sigma", points.sigma, "Pa");
   write_array(group, "eps_p", points.eps_p, 1, "1");
   write_array(group, "material", points.material, 1, "index into the scene's materials");
   write_array(group, "zone", points.zone, 1, "index into the scene's zones");
@@ -668,6 +703,10 @@ CheckpointError::CheckpointError(std::filesystem::path file, const std::string& 
     : std::runtime_error(file.string() + ": " + message), file_(std::move(file)) {}
 
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint) {
+  write_checkpoint(file, checkpoint, checkpoint.simulation.points);
+}
+
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint, const core::Points& points) {
   write_file_atomically(file, [&](const std::filesystem::path& temporary) {
     const QuietErrors quiet;
     try {
@@ -678,7 +717,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& check
                  "cannot create " + temporary.string());
       write_root(out, checkpoint);
       write_run(out, checkpoint);
-      write_points(out, checkpoint.simulation.points);
+      write_points(out, points);
       write_walls(out, checkpoint.simulation.walls);
       write_samples(out, checkpoint.samples, checkpoint.initial_mass, checkpoint.initial_volume);
       write_outputs(out, checkpoint.outputs);

@@ -64,6 +64,10 @@ class CheckpointError : public std::runtime_error {
 // Replaces `file` atomically. Throws OutputError when it cannot be written (the previous file, if
 // any, is then left as it was).
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint);
+// The same, with the points taken from `points` instead of checkpoint.simulation.points (which is
+// then ignored and may be empty): a running simulation's own arrays, written without copying them
+// (core::Simulation::state_without_points()).
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint, const core::Points& points);
 
 // Reads a file write_checkpoint wrote, every field bit for bit. Throws CheckpointError.
 Checkpoint read_checkpoint(const std::filesystem::path& file);

@@ -93,7 +93,7 @@ void grid_to_points(benchmark::State& state) {
   simulation->bin_points(1);
   simulation->transfer_to_grid();
   simulation->update_grid(dt, false, nullptr);
-  for (auto _ : state) benchmark::DoNotOptimize(simulation->transfer_to_points(dt, false));
+  for (auto _ : state) benchmark::DoNotOptimize(simulation->transfer_to_points(false));
   set_counters(state, *simulation);
 }
 
@@ -103,7 +103,7 @@ void stress_update(benchmark::State& state) {
   simulation->bin_points(1);
   simulation->transfer_to_grid();
   simulation->update_grid(dt, false, nullptr);
-  simulation->transfer_to_points(dt, false);
+  simulation->transfer_to_points(false);
   for (auto _ : state) benchmark::DoNotOptimize(simulation->update_stress(dt));
   set_counters(state, *simulation);
 }
