@@ -16,14 +16,14 @@ Grid::Grid(const GridGeometry& geometry_in) : geometry(geometry_in) {
   const auto n = static_cast<std::size_t>(geometry.n_nodes());
   mass.assign(n, 0.0);
   momentum.assign(n, Vec2::Zero());
-  force.assign(n, Vec2::Zero());
   velocity.assign(n, Vec2::Zero());
 }
 
 void Grid::reset() {
+  if (velocity.empty()) velocity.swap(force);
   std::fill(mass.begin(), mass.end(), 0.0);
   std::fill(momentum.begin(), momentum.end(), Vec2::Zero());
-  std::fill(force.begin(), force.end(), Vec2::Zero());
+  std::fill(velocity.begin(), velocity.end(), Vec2::Zero());
 }
 
 NodeBox NodeBox::united(const NodeBox& other) const {
@@ -33,6 +33,7 @@ NodeBox NodeBox::united(const NodeBox& other) const {
 }
 
 void Grid::reset(const NodeBox& box) {
+  if (force.empty()) force.swap(velocity);
   for_each_node(geometry, box, true, [&](int node) {
     mass[node] = 0.0;
     momentum[node] = Vec2::Zero();

@@ -62,13 +62,21 @@ struct Grid {
   GridGeometry geometry;
   std::vector<double> mass;
   std::vector<Vec2> momentum;
+  // The force and the velocity share one array, 16 bytes a node fewer (docs/performance.md,
+  // "Memory per point"): it is the force from a reset to the velocities, which use the force up
+  // and overwrite it node by node (velocities_from_force), then the velocity until the next reset.
+  // The vector that does not hold the array is empty.
   std::vector<Vec2> force;
   std::vector<Vec2> velocity;
 
   explicit Grid(const GridGeometry& geometry_in = {});
+  // Zeroes every node; the shared array is then the (zero) velocity.
   void reset();
-  // Zeroes mass, momentum and force on the nodes of `box` only (the others are zero already).
+  // Zeroes mass, momentum and force on the nodes of `box` only (the others are zero already: the
+  // last step wrote inside the box); the shared array is then the force.
   void reset(const NodeBox& box);
+  // The force array, overwritten with the velocities, becomes the velocity array.
+  void velocities_from_force() { velocity.swap(force); }
 };
 
 }  // namespace runout::core

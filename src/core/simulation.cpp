@@ -127,11 +127,12 @@ double Simulation::mass_floor() const {
 void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_of_balance) {
   const double floor = mass_floor();
   const auto& geometry = grid_.geometry;
-  std::vector<Vec2>& v = grid_.velocity;
   for_each_node(geometry, reset_box_, true, [&](int node) {
     const double m = grid_.mass[node];
-    v[node] = m > floor ? Vec2((grid_.momentum[node] + dt * grid_.force[node]) / m) : Vec2::Zero();
+    grid_.force[node] = m > floor ? Vec2((grid_.momentum[node] + dt * grid_.force[node]) / m) : Vec2::Zero();
   });
+  grid_.velocities_from_force();
+  std::vector<Vec2>& v = grid_.velocity;
   boundaries_.apply_wall_velocities(grid_, dt, recording_);
   if (!relaxing) return;
   // Relaxation: the unbalanced force is the undamped force as the walls leave it; local (Cundall)
@@ -195,7 +196,13 @@ double Simulation::point_kinetic_energy(const std::vector<Vec2>& v, const std::v
 }
 
 int Simulation::fbar_cell(const Vec2& x) const {
-  return std::clamp(grid_.geometry.cell_of(x), 0, grid_.geometry.n_cells() - 1);
+  // As GridGeometry::cell_of, numbered inside the box of cells the points occupy.
+  const auto& geometry = grid_.geometry;
+  const NodeBox& box = work_.bins.cells;
+  const Vec2 local = (x - geometry.origin) / geometry.cell_size;
+  const int i = std::clamp(static_cast<int>(std::floor(local.x())), box.i0, box.i1);
+  const int j = std::clamp(static_cast<int>(std::floor(local.y())), box.j0, box.j1);
+  return (i - box.i0) + (j - box.j0) * (box.i1 - box.i0 + 1);
 }
 
 Mat2 Simulation::deformation_increment(std::size_t p, double dt) const {
@@ -359,18 +366,27 @@ void Simulation::reorder_points() {
   PointBins& bins = work_.bins;
   std::vector<std::int32_t>& key = bins.strip_of;
   std::vector<std::int32_t>& count = work_.cell_count;
-  std::fill(count.begin(), count.end(), 0);
   const double inv_h = 1.0 / geometry.cell_size;
   const auto n = static_cast<std::int32_t>(points_.size());
+  std::int32_t key_min = std::numeric_limits<std::int32_t>::max(), key_max = -1;
   for (std::int32_t p = 0; p < n; ++p) {
     const Vec2 local = (points_.x[p] - geometry.origin) * inv_h;
     const int column = std::clamp(static_cast<int>(std::floor(local.x())), 0, geometry.n_cells_x - 1);
     const int row = std::clamp(static_cast<int>(std::floor(local.y())), 0, geometry.n_cells_z - 1);
     const int strip = column / width;
     key[p] = (strip * geometry.n_cells_z + row) * width + column % width;
+    key_min = std::min(key_min, key[p]);
+    key_max = std::max(key_max, key[p]);
+  }
+  // Counted over the keys that occur only (the strips the points occupy), not the whole domain.
+  const std::size_t n_keys = n > 0 ? static_cast<std::size_t>(key_max - key_min) + 1 : 0;
+  if (count.size() < n_keys + 1) count.resize(n_keys + 1);
+  std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(n_keys) + 1, 0);
+  for (std::int32_t p = 0; p < n; ++p) {
+    key[p] -= key_min;
     ++count[key[p] + 1];
   }
-  for (std::size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
+  for (std::size_t k = 1; k <= n_keys; ++k) count[k] += count[k - 1];
   std::vector<std::int32_t>& order = bins.points;
   for (std::int32_t p = 0; p < n; ++p) order[count[key[p]]++] = p;
   permute(points_, order, {work_.v_next, work_.C_next, work_.sigma_next, work_.eps_p_next, key});
@@ -379,6 +395,7 @@ void Simulation::reorder_points() {
 void Simulation::bin_points(long step_index) {
   if (step_index % reorder_interval == 0) reorder_points();
   work_.bins.build(points_.x, grid_.geometry);
+  work_.fit_cells();
 }
 
 void Simulation::transfer_to_grid() {

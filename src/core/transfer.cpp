@@ -37,6 +37,8 @@ void PointBins::build(const std::vector<Vec2>& x, const GridGeometry& grid) {
   const int g = GridGeometry::ghost;
   reach = {std::max(-g, column_min - 2), std::min(grid.n_cells_x + g, column_max + 3), std::max(-g, row_min - 2),
            std::min(grid.n_cells_z + g, row_max + 3)};
+  cells = {std::max(0, column_min - 1), std::min(grid.n_cells_x - 1, column_max + 1), std::max(0, row_min - 1),
+           std::min(grid.n_cells_z - 1, row_max + 1)};
   for (int s = 0; s < n_strips; ++s) begin[s + 1] += begin[s];
   std::copy(begin.begin(), begin.end() - 1, cursor.begin());
   for (std::int32_t p = 0; p < n; ++p) points[cursor[strip_of[p]]++] = p;
@@ -44,15 +46,22 @@ void PointBins::build(const std::vector<Vec2>& x, const GridGeometry& grid) {
 
 void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
   velocity_gradient.assign(n_points, Mat2::Zero());
-  cell_volume.assign(static_cast<std::size_t>(grid.n_cells()), 0.0);
-  cell_volume_change.assign(static_cast<std::size_t>(grid.n_cells()), 0.0);
+  cell_volume.clear();
+  cell_volume_change.clear();
+  cell_count.clear();
   v_next.assign(n_points, Vec2::Zero());
   C_next.assign(n_points, Mat2::Zero());
   sigma_next.assign(n_points, Sym3{});
   eps_p_next.assign(n_points, 0.0);
-  cell_count.assign(static_cast<std::size_t>(grid.n_cells()) + PointBins::strip_width * grid.n_cells_z + 1, 0);
   block_sum.assign((n_points + reduction_block - 1) / reduction_block + 1, 0.0);
   bins.resize(n_points, grid);
+}
+
+void Workspace::fit_cells() {
+  const std::size_t n = bins.cells.size();
+  if (cell_volume.size() >= n) return;
+  cell_volume.resize(n);
+  cell_volume_change.resize(n);
 }
 
 namespace {

@@ -28,6 +28,9 @@ struct PointBins {
   std::vector<std::int32_t> strip_of; // scratch: each point's strip
   std::vector<std::int32_t> cursor;   // scratch: next free place in each strip
   NodeBox reach;                      // the nodes the points' stencils (and wall images) can touch
+  // The cells holding points, as a box of cell indices, with one cell of margin (build() and
+  // GridGeometry::cell_of round differently on a cell edge); the F-bar sums live on it only.
+  NodeBox cells;
 
   void resize(std::size_t n_points, const GridGeometry& grid);
   void build(const std::vector<Vec2>& x, const GridGeometry& grid);
@@ -45,12 +48,16 @@ struct Workspace {
   std::vector<Mat2> C_next;
   std::vector<Sym3> sigma_next;
   std::vector<double> eps_p_next;
+  // Arrays over cells cover only the box the points occupy (bins.cells; for cell_count, the strips
+  // they occupy), not the whole domain: they grow when the material reaches a larger box than
+  // before, the only allocation in the time loop, rare and amortised (docs/performance.md).
   std::vector<std::int32_t> cell_count;    // reordering the points by cell: a counting sort
-  std::vector<double> cell_volume;         // F-bar: sum of point volumes in a cell
-  std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell
+  std::vector<double> cell_volume;         // F-bar: sum of point volumes in a cell of bins.cells
+  std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell of bins.cells
   std::vector<double> block_sum;           // deterministic reductions: one partial sum a block
   PointBins bins;
   void resize(std::size_t n_points, const GridGeometry& grid);
+  void fit_cells();                        // the F-bar arrays to bins.cells
 };
 
 // Points a reduction block: partial sums over fixed blocks of points, added in block order, give

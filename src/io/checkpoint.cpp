@@ -137,7 +137,7 @@ void set_text(hid_t object, const char* name, const std::string& value) {
   check(H5Awrite(attribute, type, &text), std::string("cannot write attribute ") + name);
 }
 
-// A rows x columns table, row-major, in chunks of at most 1 MiB each with a Fletcher-32 checksum
+// A rows x columns table, row-major, in chunks of at most 64 KiB each with a Fletcher-32 checksum
 // (a zero-row dataset cannot be chunked and holds nothing to check). `fill(first, count, out)`
 // writes rows first .. first + count - 1 into out (count * columns values): the table passes
 // through one chunk-sized buffer, chunk by chunk, so that writing a field of the points never
@@ -149,7 +149,7 @@ void write_table(hid_t parent, const char* name, hsize_t rows, hsize_t columns, 
   const hsize_t dims[2] = {rows, columns};
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, std::string("dataspace of ") + name);
   Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "dataset properties");
-  constexpr hsize_t chunk_bytes = 1 << 20;
+  constexpr hsize_t chunk_bytes = 1 << 16;  // small, so that the buffer and HDF5's filter and cache hold little
   const hsize_t chunk_rows = std::clamp<hsize_t>(chunk_bytes / (columns * sizeof(T)), 1, std::max<hsize_t>(rows, 1));
   if (rows > 0) {
     const hsize_t chunk[2] = {chunk_rows, columns};
