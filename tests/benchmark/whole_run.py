@@ -55,6 +55,7 @@ def run_case(runout, site, cell_size, threads, steps, extra):
         "step_time": performance["step_wall_time_s"],
         "rss": performance["peak_rss_bytes"],
         "shares": {p: performance["phase_seconds"][p] / performance["step_wall_time_s"] for p in PHASES},
+        "phase_ms_per_step": {p: 1e3 * performance["phase_seconds"][p] / performance["steps"] for p in PHASES},
     }
 
 
@@ -74,14 +75,20 @@ def main():
     cell_sizes = [float(h) for h in args.cell_sizes.split(",")]
     threads = [int(t) for t in args.threads.split(",")]
 
-    print(f"uptime: {os.getloadavg()[0]:.2f} (1-minute load), {os.cpu_count()} cores")
+    print(f"uptime: {os.getloadavg()[0]:.2f} (1-minute load), {os.cpu_count()} cores", flush=True)
     header = f"{'cell m':>10} {'points':>8} {'threads':>7} {'steps':>6} {'Mpu/s':>7} {'spread':>13} {'RSS MiB':>8}  " + \
         " ".join(f"{p[:12]:>12}" for p in PHASES)
     print(header)
     results = []
     for h in cell_sizes:
+        # The thread counts alternate within each repetition, so that a change of the machine's load
+        # (it is shared) falls on all of them alike.
+        runs_by_threads = {t: [] for t in threads}
+        for _ in range(args.repeat):
+            for t in threads:
+                runs_by_threads[t].append(run_case(args.runout, args.site, h, t, args.steps, extra))
         for t in threads:
-            runs = [run_case(args.runout, args.site, h, t, args.steps, extra) for _ in range(args.repeat)]
+            runs = runs_by_threads[t]
             rates = [r["rate"] for r in runs]
             median = {
                 "cell_size_m": h, "threads": t, "points": runs[0]["points"],
@@ -90,6 +97,8 @@ def main():
                 "min": min(rates), "max": max(rates),
                 "peak_rss_bytes": statistics.median(r["rss"] for r in runs),
                 "shares": {p: statistics.median(r["shares"][p] for r in runs) for p in PHASES},
+                "phase_ms_per_step": {p: statistics.median(r["phase_ms_per_step"][p] for r in runs) for p in PHASES},
+                "load_after": os.getloadavg()[0],
             }
             results.append(median)
             print(f"{h:>10.6g} {median['points']:>8} {t:>7} {median['steps']:>6} {median['point_updates_per_s'] / 1e6:>7.3f} "
