@@ -160,11 +160,14 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
 namespace {
 
 // Adds term(p) over all points in parallel, deterministically: partial sums over fixed blocks of
-// points (transfer.hpp, reduction_block), then the blocks in order.
+// points (transfer.hpp, reduction_block), then the blocks in order. The blocks are handed out one
+// at a time (dynamic): the cost of a point varies (the Mohr-Coulomb return only where it yields,
+// which is where the column fails, on one side of it), and equal halves of the points in index
+// order are then unequal work. The sum does not depend on which thread adds which block.
 template <class Term>
 double deterministic_sum(std::size_t n, std::vector<double>& block_sum, Term&& term) {
   const auto n_blocks = static_cast<std::int64_t>((n + reduction_block - 1) / reduction_block);
-#pragma omp parallel for schedule(static) if (worth_parallel(n))
+#pragma omp parallel for schedule(dynamic, 1) if (worth_parallel(n))
   for (std::int64_t b = 0; b < n_blocks; ++b) {
     double sum = 0.0;
     const std::size_t end = std::min(n, static_cast<std::size_t>(b + 1) * reduction_block);
