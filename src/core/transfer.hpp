@@ -28,6 +28,9 @@ struct PointBins {
   std::vector<std::int32_t> strip_of; // scratch: each point's strip
   std::vector<std::int32_t> cursor;   // scratch: next free place in each strip
   NodeBox reach;                      // the nodes the points' stencils (and wall images) can touch
+  // The cells holding points, as a box of cell indices, with one cell of margin (build() and
+  // GridGeometry::cell_of round differently on a cell edge); the F-bar sums live on it only.
+  NodeBox cells;
 
   void resize(std::size_t n_points, const GridGeometry& grid);
   void build(const std::vector<Vec2>& x, const GridGeometry& grid);
@@ -35,26 +38,37 @@ struct PointBins {
 
 // Per-step scratch arrays, sized once (no allocation in the time loop). A step writes the new
 // point state here and swaps it in only once the step has passed every check, so a failed step
-// leaves the points as they were (the last good state, to checkpoint).
+// leaves the points as they were (the last good state, to checkpoint). The new positions and
+// deformation gradients are not stored: they follow from the old ones and this workspace
+// (next_position; Simulation's deformation increment), so the guards and the commit compute them
+// again, 48 bytes a point fewer (docs/performance.md, "Memory per point").
 struct Workspace {
   std::vector<Mat2> velocity_gradient;     // L = grad v at each point, 1/s
-  std::vector<Vec2> x_next;                // positions after this step
   std::vector<Vec2> v_next;
   std::vector<Mat2> C_next;
-  std::vector<Mat2> F_next;
   std::vector<Sym3> sigma_next;
   std::vector<double> eps_p_next;
+  // Arrays over cells cover only the box the points occupy (bins.cells; for cell_count, the strips
+  // they occupy), not the whole domain: they grow when the material reaches a larger box than
+  // before, the only allocation in the time loop, rare and amortised (docs/performance.md).
   std::vector<std::int32_t> cell_count;    // reordering the points by cell: a counting sort
-  std::vector<double> cell_volume;         // F-bar: sum of point volumes in a cell
-  std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell
+  std::vector<double> cell_volume;         // F-bar: sum of point volumes in a cell of bins.cells
+  std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell of bins.cells
   std::vector<double> block_sum;           // deterministic reductions: one partial sum a block
   PointBins bins;
   void resize(std::size_t n_points, const GridGeometry& grid);
+  void fit_cells();                        // the F-bar arrays to bins.cells
 };
 
 // Points a reduction block: partial sums over fixed blocks of points, added in block order, give
 // the same total for any thread count.
 inline constexpr std::size_t reduction_block = 1024;
+
+// A point's position after a step of dt at its new velocity: the one formula the guards and the
+// commit share, so that the position checked is bit for bit the position kept.
+inline Vec2 next_position(const GridGeometry& grid, const Vec2& x, const Vec2& v_next, double dt) {
+  return grid.kept_off_walls(x + dt * v_next);
+}
 
 struct TransferResult {
   double max_speed = 0.0;    // largest point speed after the step, m/s
@@ -65,9 +79,9 @@ struct Kernels {
   void (*points_to_grid)(const Points& points, const PointBins& bins, const Vec2& gravity, bool apic, Grid& grid);
   // MUSL's second transfer: momentum only, from the updated point velocities (v_next, C_next).
   void (*momentum_to_grid)(const Points& points, const Workspace& work, bool apic, Grid& grid);
-  // Velocities, the APIC matrix and the next positions into the workspace (v_next, C_next,
-  // x_next); the velocity gradient too when `with_gradient` (USL).
-  TransferResult (*grid_to_points)(const Grid& grid, double dt, bool apic, bool with_gradient, const Points& points,
+  // Velocities and the APIC matrix into the workspace (v_next, C_next); the velocity gradient
+  // too when `with_gradient` (USL).
+  TransferResult (*grid_to_points)(const Grid& grid, bool apic, bool with_gradient, const Points& points,
                                    Workspace& work);
   // The velocity gradient alone (MUSL), at the points' current positions.
   void (*velocity_gradient)(const Grid& grid, const Points& points, Workspace& work);
