@@ -441,7 +441,10 @@ TransferResult Simulation::transfer_to_points(bool relaxing) {
     step_transfer_loss_ += node_energy - point_kinetic_energy(work_.v_next, work_.C_next);
   }
   if (!usl) {
-    // MUSL: the strain rate comes from the grid velocities of the updated point momenta.
+    // MUSL: the strain rate comes from the grid velocities of the updated point momenta, mapped
+    // afresh (the first transfer's momenta cleared first; the points still stand where they did,
+    // so they reach the same box).
+    for_each_node(grid_.geometry, reset_box_, true, [&](int node) { grid_.momentum[node] = Vec2::Zero(); });
     kernels_.momentum_to_grid(points_, work_, apic_, grid_);
     boundaries_.fold_momentum(grid_);
     const double floor = mass_floor();
