@@ -110,6 +110,11 @@ class Study:
         path = os.path.join(self.folder, "cases", case, name)
         return read_csv(path) if os.path.exists(path) else None
 
+    def with_series(self, case, name):
+        """A finished case and one of its CSV series, or (None, None)."""
+        row, series = self.get(case), self.series(case, name)
+        return (row, series) if row is not None and series is not None else (None, None)
+
     def missing(self, group):
         return [c for c, r in self.cases.items() if r["group"] == group and r["status"] != "finished"]
 
@@ -192,9 +197,8 @@ def phases(study, out, checks, figures):
     out.append("| base model | acceleration (t_c) | constant speed (t_c) | deceleration (t_c) | t_fin (t_c) |")
     out.append("|---|---|---|---|---|")
     for model, group, title in MODELS:
-        case = study.get(f"{group}_row12")
-        ts = study.series(f"{group}_row12", "timeseries.csv")
-        if case is None or ts is None:
+        case, ts = study.with_series(f"{group}_row12", "timeseries.csv")
+        if case is None:
             continue
         t_c = number(case["t_c_s"])
         t_fin = number(case["t_fin_s"])
@@ -394,9 +398,8 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
     # Fig. 7a: front against t / t_c.
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     for row in ["2", "7", "12", "18", "23", "30"]:
-        case = study.get(f"table1_coulomb_row{row}")
-        ts = study.series(f"table1_coulomb_row{row}", "timeseries.csv")
-        if case is None or ts is None:
+        case, ts = study.with_series(f"table1_coulomb_row{row}", "timeseries.csv")
+        if case is None:
             continue
         t_c, L = number(case["t_c_s"]), number(case["L_ini_m"])
         ax.plot([number(r["time_s"]) / t_c for r in ts], [(number(r["front_m"]) - L) / L for r in ts], label=f"a = {fmt(number(case['aspect_ratio']))}")
@@ -411,9 +414,8 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
     # Fig. 1d: normalised final profiles.
     fig, ax = plt.subplots(figsize=(7.5, 3.6))
     for row in ["2", "18", "23", "30"]:
-        case = study.get(f"table1_coulomb_row{row}")
-        profiles = study.series(f"table1_coulomb_row{row}", "profiles.csv")
-        if case is None or profiles is None:
+        case, profiles = study.with_series(f"table1_coulomb_row{row}", "profiles.csv")
+        if case is None:
             continue
         last = max(number(r["time_s"]) for r in profiles)
         final = [r for r in profiles if number(r["time_s"]) == last]
@@ -425,9 +427,8 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
     # Fig. 16: static and flowing areas.
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for model, group, title in MODELS:
-        case = study.get(f"{group}_row12")
-        ts = study.series(f"{group}_row12", "timeseries.csv")
-        if case is None or ts is None:
+        case, ts = study.with_series(f"{group}_row12", "timeseries.csv")
+        if case is None:
             continue
         t_c = number(case["t_c_s"])
         area0 = number(ts[0]["static_area_m2"]) + number(ts[0]["flowing_area_m2"])
