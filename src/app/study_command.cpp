@@ -165,9 +165,7 @@ std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptio
       entry.config_hash = site.config_hash;
       entry.cost = std::ceil(site.solver.end_time / simulation.time_step_estimate()) *
                    static_cast<double>(simulation.points().size());
-    } catch (const config::ConfigError& error) {
-      throw InputError("study " + study.file.string() + ", case " + study_case.id + ": " + error.what());
-    } catch (const std::exception& error) {
+    } catch (const std::exception& error) {  // ConfigError, GeometryError, ...: the case named
       throw InputError("study " + study.file.string() + ", case " + study_case.id + ": " + error.what());
     }
     planned.push_back(std::move(entry));

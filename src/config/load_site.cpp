@@ -83,13 +83,8 @@ std::string suggestion(const std::vector<std::string>& matches, const std::strin
 }
 
 std::string describe_toml(const toml::value& value) {
+  if (const auto text = scalar_text(value)) return *text;
   switch (value.type()) {
-    case toml::value_t::boolean:
-      return value.as_boolean() ? "true" : "false";
-    case toml::value_t::integer:
-      return std::to_string(value.as_integer());
-    case toml::value_t::floating:
-      return format_number(value.as_floating());
     case toml::value_t::string:
       return "the string \"" + excerpt(value.as_string().str) + "\"";
     case toml::value_t::array:
@@ -857,6 +852,19 @@ bool step_collapse_supports(ConstitutiveKind model) {
 }  // namespace
 
 toml::value read_toml_file(const fs::path& file) { return read_toml(file); }
+
+std::optional<std::string> scalar_text(const toml::value& value) {
+  switch (value.type()) {
+    case toml::value_t::boolean:
+      return value.as_boolean() ? "true" : "false";
+    case toml::value_t::integer:
+      return std::to_string(value.as_integer());
+    case toml::value_t::floating:
+      return schema::format_number(value.as_floating());
+    default:
+      return std::nullopt;
+  }
+}
 
 SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::string>& overrides) {
   // Overrides are checked first: a typo in --set is reported whatever the files say.

@@ -105,18 +105,9 @@ class StudyReader {
 
   // A value of a varied key, as --set takes it.
   std::string setting(const toml::value& value, const std::string& path) const {
-    switch (value.type()) {
-      case toml::value_t::boolean:
-        return value.as_boolean() ? "true" : "false";
-      case toml::value_t::integer:
-        return std::to_string(value.as_integer());
-      case toml::value_t::floating:
-        return schema::format_number(value.as_floating());
-      case toml::value_t::string:
-        return value.as_string().str;
-      default:
-        fail(value, path, "each value must be a number, true/false or text (not an array, table or date)");
-    }
+    if (const auto text = scalar_text(value)) return *text;
+    if (value.is_string()) return value.as_string().str;
+    fail(value, path, "each value must be a number, true/false or text (not an array, table or date)");
   }
 
   // A zip or cross table: key -> its values, in file order.
