@@ -6,9 +6,7 @@
 namespace runout::core {
 
 int GridGeometry::cell_of(const Vec2& x) const {
-  const Vec2 local = (x - origin) / cell_size;
-  const int i = static_cast<int>(std::floor(local.x()));
-  const int j = static_cast<int>(std::floor(local.y()));
+  const auto [i, j] = cell_column_row(x);
   return i + j * n_cells_x;
 }
 

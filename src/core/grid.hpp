@@ -3,6 +3,8 @@
 // force and velocity, reset every step. One ring of ghost nodes lies outside the domain, so that the
 // quadratic B-spline stencil of a point anywhere inside the domain stays on the grid; the walls use
 // the ghosts as mirror images (free slip) or as contact nodes.
+#include <array>
+#include <cmath>
 #include <vector>
 
 #include "material/tensor.hpp"
@@ -27,6 +29,13 @@ struct GridGeometry {
   int node(int i, int j) const { return (i + ghost) + (j + ghost) * n_nodes_x(); }
   Vec2 node_position(int i, int j) const { return origin + cell_size * Vec2(i, j); }
   int n_cells() const { return n_cells_x * n_cells_z; }
+  // The column and row of the cell holding x (outside [0, n_cells) when x is outside the domain).
+  // The one rounding every cell lookup shares: the strips' binning and the F-bar cells must agree
+  // on a cell edge, or two strips would write one cell at once.
+  std::array<int, 2> cell_column_row(const Vec2& x) const {
+    const Vec2 local = (x - origin) / cell_size;
+    return {static_cast<int>(std::floor(local.x())), static_cast<int>(std::floor(local.y()))};
+  }
   // The cell holding position x (may lie outside [0, n_cells) when x is outside the domain).
   int cell_of(const Vec2& x) const;
   // x kept on the domain's lower and left edges, the rigid base and back wall of the step scene.

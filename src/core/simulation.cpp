@@ -1,6 +1,7 @@
 #include "core/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -164,19 +165,38 @@ namespace {
 // at a time (dynamic): the cost of a point varies (the Mohr-Coulomb return only where it yields,
 // which is where the column fails, on one side of it), and equal halves of the points in index
 // order are then unequal work. The sum does not depend on which thread adds which block.
-template <class Term>
-double deterministic_sum(std::size_t n, std::vector<double>& block_sum, Term&& term) {
+// term(p) returns K terms (std::array<double, K>), summed each on its own, so that one pass over
+// the points gives several sums; block_sum holds K partial sums a block.
+template <std::size_t K, class Term>
+std::array<double, K> deterministic_sums(std::size_t n, std::vector<double>& block_sum, Term&& term) {
   const auto n_blocks = static_cast<std::int64_t>((n + reduction_block - 1) / reduction_block);
 #pragma omp parallel for schedule(dynamic, 1) if (worth_parallel(n))
   for (std::int64_t b = 0; b < n_blocks; ++b) {
-    double sum = 0.0;
+    std::array<double, K> sum{};
     const std::size_t end = std::min(n, static_cast<std::size_t>(b + 1) * reduction_block);
-    for (std::size_t p = static_cast<std::size_t>(b) * reduction_block; p < end; ++p) sum += term(p);
-    block_sum[b] = sum;
+    for (std::size_t p = static_cast<std::size_t>(b) * reduction_block; p < end; ++p) {
+      const std::array<double, K> terms = term(p);
+      for (std::size_t k = 0; k < K; ++k) sum[k] += terms[k];
+    }
+    for (std::size_t k = 0; k < K; ++k) block_sum[K * static_cast<std::size_t>(b) + k] = sum[k];
   }
-  double total = 0.0;
-  for (std::int64_t b = 0; b < n_blocks; ++b) total += block_sum[b];
+  std::array<double, K> total{};
+  for (std::int64_t b = 0; b < n_blocks; ++b) {
+    for (std::size_t k = 0; k < K; ++k) total[k] += block_sum[K * static_cast<std::size_t>(b) + k];
+  }
   return total;
+}
+
+template <class Term>
+double deterministic_sum(std::size_t n, std::vector<double>& block_sum, Term&& term) {
+  return deterministic_sums<1>(n, block_sum, [&](std::size_t p) { return std::array<double, 1>{term(p)}; })[0];
+}
+
+// Lowers `lowest` to p (the first offending point is reported, whatever the thread count).
+void lower_to(std::atomic<std::int64_t>& lowest, std::int64_t p) {
+  std::int64_t seen = lowest.load(std::memory_order_relaxed);
+  while (p < seen && !lowest.compare_exchange_weak(seen, p, std::memory_order_relaxed)) {
+  }
 }
 
 }  // namespace
@@ -202,9 +222,9 @@ int Simulation::fbar_cell(const Vec2& x) const {
   // As GridGeometry::cell_of, numbered inside the box of cells the points occupy.
   const auto& geometry = grid_.geometry;
   const NodeBox& box = work_.bins.cells;
-  const Vec2 local = (x - geometry.origin) / geometry.cell_size;
-  const int i = std::clamp(static_cast<int>(std::floor(local.x())), box.i0, box.i1);
-  const int j = std::clamp(static_cast<int>(std::floor(local.y())), box.j0, box.j1);
+  const auto [column, row] = geometry.cell_column_row(x);
+  const int i = std::clamp(column, box.i0, box.i1);
+  const int j = std::clamp(row, box.j0, box.j1);
   return (i - box.i0) + (j - box.j0) * (box.i1 - box.i0 + 1);
 }
 
@@ -222,8 +242,7 @@ Simulation::StepSums Simulation::update_stress(double dt) {
   if (fbar_) {
     // Each strip owns its cells, so the strips sum in parallel, each in point order.
     const PointBins& bins = work_.bins;
-#pragma omp parallel for schedule(dynamic, 1) if (worth_parallel(points_.size()))
-    for (int s = 0; s < bins.n_strips; ++s) {
+    for_strip_runs(bins, 0, 1, [&](int s) {
       for (std::int32_t k = bins.begin[s]; k < bins.begin[s + 1]; ++k) {
         const std::int32_t p = bins.points[k];
         const int cell = fbar_cell(points_.x[p]);
@@ -238,59 +257,64 @@ Simulation::StepSums Simulation::update_stress(double dt) {
         work_.cell_volume[cell] += volume;
         work_.cell_volume_change[cell] += volume * dF.determinant();
       }
-    }
+    });
   }
-  std::atomic<std::int64_t> inverted{-1};
-  StepSums sums;
-  sums.internal_work = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
+  // One pass: the stress update, the sums the energy guard needs (internal work; with the
+  // energies recorded, the kinetic and potential energy of the new state), and the guards' checks
+  // of the new state (finite, inside the grid), which each point's own values decide.
+  const auto n = static_cast<std::int64_t>(points_.size());
+  std::atomic<std::int64_t> inverted{n}, non_finite{n}, outside{n};
+  const auto& geometry = grid_.geometry;
+  const bool recording = recording_;
+  const auto sum = deterministic_sums<3>(points_.size(), work_.block_sum, [&](std::size_t p) {
+    const Vec2& v = work_.v_next[p];
+    const Vec2 x = next_position(geometry, points_.x[p], v, dt);
+    std::array<double, 3> terms{0.0, 0.0, 0.0};
+    if (recording) terms = {0.0, 0.5 * points_.mass[p] * v.squaredNorm(), potential_of(x, points_.mass[p])};
     const Mat2 dF = deformation_increment(p, dt);
     if (!(dF.determinant() > 0.0)) {
-      inverted = static_cast<std::int64_t>(p);
+      lower_to(inverted, static_cast<std::int64_t>(p));
       work_.sigma_next[p] = points_.sigma[p];
       work_.eps_p_next[p] = points_.eps_p[p];
-      return 0.0;
+    } else {
+      const ObjectiveIncrement increment = objective_increment(dF);
+      const MaterialState rotated{rotate(points_.sigma[p], increment.rotation), points_.eps_p[p]};
+      const auto& model = scene_.materials[active_material(p)].model;
+      const MaterialState updated = update(model, rotated, increment.d_eps);
+      const Mat2 F_next = dF * points_.F[p];
+      work_.sigma_next[p] = updated.sigma;
+      work_.eps_p_next[p] = updated.eps_p;
+      const double volume = points_.volume0[p] * F_next.determinant();
+      terms[0] = volume * 0.5 * contract(rotated.sigma + updated.sigma, increment.d_eps);
     }
-    const ObjectiveIncrement increment = objective_increment(dF);
-    const MaterialState rotated{rotate(points_.sigma[p], increment.rotation), points_.eps_p[p]};
-    const auto& model = scene_.materials[active_material(p)].model;
-    const MaterialState updated = update(model, rotated, increment.d_eps);
-    const Mat2 F_next = dF * points_.F[p];
-    work_.sigma_next[p] = updated.sigma;
-    work_.eps_p_next[p] = updated.eps_p;
-    const double volume = points_.volume0[p] * F_next.determinant();
-    return volume * 0.5 * contract(rotated.sigma + updated.sigma, increment.d_eps);
+    const Sym3& sigma = work_.sigma_next[p];
+    const bool finite = std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(v.x()) &&
+                        std::isfinite(v.y()) && std::isfinite(sigma.xx) && std::isfinite(sigma.zz) &&
+                        std::isfinite(sigma.xz) && std::isfinite(sigma.yy) && std::isfinite(work_.eps_p_next[p]);
+    if (!finite) lower_to(non_finite, static_cast<std::int64_t>(p));
+    else if (!geometry.inside(x)) lower_to(outside, static_cast<std::int64_t>(p));
+    return terms;
   });
-  if (inverted >= 0) {
+  if (inverted < n) {
     throw SimulationError("the deformation of " + describe_point(points_, inverted, scene_.materials) +
                           " inverted in one step at t = " + std::to_string(time_) +
                           " s: the time step is too large for the velocities (lower solver.cfl)");
   }
+  StepSums sums;
+  sums.internal_work = sum[0];
+  sums.non_finite = non_finite;
+  sums.outside = outside;
   if (!recording_) return sums;
-  sums.kinetic = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
-    return 0.5 * points_.mass[p] * work_.v_next[p].squaredNorm();
-  });
-  sums.potential = deterministic_sum(points_.size(), work_.block_sum, [&](std::size_t p) {
-    return potential_of(next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt), points_.mass[p]);
-  }) - potential_at_release_;
+  sums.kinetic = sum[1];
+  sums.potential = sum[2] - potential_at_release_;
   return sums;
 }
 
 // The guards (docs/theory.md, "Guards"): the new state is checked before it replaces the old
 // one, so a failed step leaves the last good state in place.
 void Simulation::check_new_state(double dt, const StepSums& sums) const {
-  const auto& geometry = grid_.geometry;
   const auto n = static_cast<std::int64_t>(points_.size());
-  std::int64_t non_finite = n, outside = n;
-#pragma omp parallel for schedule(static) reduction(min : non_finite, outside) if (worth_parallel(points_.size()))
-  for (std::int64_t p = 0; p < n; ++p) {
-    const Vec2 x = next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt);
-    const Sym3& s = work_.sigma_next[p];
-    const bool finite = std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(work_.v_next[p].x()) &&
-                        std::isfinite(work_.v_next[p].y()) && std::isfinite(s.xx) && std::isfinite(s.zz) &&
-                        std::isfinite(s.xz) && std::isfinite(s.yy) && std::isfinite(work_.eps_p_next[p]);
-    if (!finite) non_finite = std::min(non_finite, p);
-    else if (!geometry.inside(x)) outside = std::min(outside, p);
-  }
+  const std::int64_t non_finite = sums.non_finite, outside = sums.outside;
   if (non_finite < n) {
     throw SimulationError("a non-finite value (NaN or infinity) in the new state of " +
                           describe_point(points_, non_finite, scene_.materials) + " at t = " + std::to_string(time_) +
@@ -369,13 +393,12 @@ void Simulation::reorder_points() {
   PointBins& bins = work_.bins;
   std::vector<std::int32_t>& key = bins.strip_of;
   std::vector<std::int32_t>& count = work_.cell_count;
-  const double inv_h = 1.0 / geometry.cell_size;
   const auto n = static_cast<std::int32_t>(points_.size());
   std::int32_t key_min = std::numeric_limits<std::int32_t>::max(), key_max = -1;
   for (std::int32_t p = 0; p < n; ++p) {
-    const Vec2 local = (points_.x[p] - geometry.origin) * inv_h;
-    const int column = std::clamp(static_cast<int>(std::floor(local.x())), 0, geometry.n_cells_x - 1);
-    const int row = std::clamp(static_cast<int>(std::floor(local.y())), 0, geometry.n_cells_z - 1);
+    const auto [cell_column, cell_row] = geometry.cell_column_row(points_.x[p]);
+    const int column = std::clamp(cell_column, 0, geometry.n_cells_x - 1);
+    const int row = std::clamp(cell_row, 0, geometry.n_cells_z - 1);
     const int strip = column / width;
     key[p] = (strip * geometry.n_cells_z + row) * width + column % width;
     key_min = std::min(key_min, key[p]);

@@ -5,6 +5,7 @@
 //   Simulation sim(scene);
 //   sim.form_initial_state();          // K0 (or gravity) stress + damped relaxation, gate closed
 //   while (sim.time() < end) sim.step();
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -133,6 +134,10 @@ class Simulation {
     double internal_work = 0.0;
     double kinetic = 0.0;
     double potential = 0.0;   // relative to the release state's datum (as Energies)
+    // The guards' findings: the first point whose new state is not finite, and the first whose
+    // new position leaves the grid (the number of points when there is none).
+    std::int64_t non_finite = 0;
+    std::int64_t outside = 0;
   };
   void bin_points(long step_index);                  // reorder by cell now and then; strips
   void transfer_to_grid();                           // reset the reached nodes; points-to-grid

@@ -12,25 +12,50 @@ void PointBins::resize(std::size_t n_points, const GridGeometry& grid) {
   begin.assign(static_cast<std::size_t>(n_strips) + 1, 0);
   points.assign(n_points, 0);
   strip_of.assign(n_points, 0);
-  cursor.assign(static_cast<std::size_t>(n_strips), 0);
+  thread_count.assign(static_cast<std::size_t>(omp_get_max_threads()) * static_cast<std::size_t>(n_strips), 0);
 }
 
-// A counting sort by strip (stable, so each strip lists its points in increasing index).
+// A counting sort by strip, stable (each strip lists its points in increasing index), in parallel:
+// each thread counts a contiguous range of points, and the ranges are laid out strip by strip,
+// thread by thread, which is the serial sort's order for any thread count.
 void PointBins::build(const std::vector<Vec2>& x, const GridGeometry& grid) {
-  const double inv_h = 1.0 / grid.cell_size;
-  const auto n = static_cast<std::int32_t>(x.size());
-  std::fill(begin.begin(), begin.end(), 0);
+  const auto n = static_cast<std::int64_t>(x.size());
+  const auto strips = static_cast<std::size_t>(n_strips);
+  const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (thread_count.size() < max_threads * strips) thread_count.resize(max_threads * strips);
   int column_min = grid.n_cells_x, column_max = -1, row_min = grid.n_cells_z, row_max = -1;
-  for (std::int32_t p = 0; p < n; ++p) {
-    const int column = static_cast<int>(std::floor((x[p].x() - grid.origin.x()) * inv_h));
-    const int row = static_cast<int>(std::floor((x[p].y() - grid.origin.y()) * inv_h));
-    column_min = std::min(column_min, column);
-    column_max = std::max(column_max, column);
-    row_min = std::min(row_min, row);
-    row_max = std::max(row_max, row);
-    const int strip = std::clamp(column / strip_width, 0, n_strips - 1);
-    strip_of[p] = strip;
-    ++begin[strip + 1];
+#pragma omp parallel if (worth_parallel(x.size())) reduction(min : column_min, row_min) reduction(max : column_max, row_max)
+  {
+    const std::int64_t threads = omp_get_num_threads(), thread = omp_get_thread_num();
+    const std::int64_t first = n * thread / threads, last = n * (thread + 1) / threads;
+    std::int32_t* const count = thread_count.data() + static_cast<std::size_t>(thread) * strips;
+    std::fill(count, count + strips, 0);
+    for (std::int64_t p = first; p < last; ++p) {
+      const auto [column, row] = grid.cell_column_row(x[p]);
+      column_min = std::min(column_min, column);
+      column_max = std::max(column_max, column);
+      row_min = std::min(row_min, row);
+      row_max = std::max(row_max, row);
+      const int strip = std::clamp(column / strip_width, 0, n_strips - 1);
+      strip_of[p] = strip;
+      ++count[strip];
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::int32_t offset = 0;
+      for (std::size_t s = 0; s < strips; ++s) {
+        begin[s] = offset;
+        for (std::int64_t t = 0; t < threads; ++t) {
+          std::int32_t& c = thread_count[static_cast<std::size_t>(t) * strips + s];
+          const std::int32_t points_here = c;
+          c = offset;  // from here on: the next free place of thread t's points in strip s
+          offset += points_here;
+        }
+      }
+      begin[strips] = offset;
+    }
+    for (std::int64_t p = first; p < last; ++p) points[count[strip_of[p]]++] = static_cast<std::int32_t>(p);
   }
   // A point in cell column c touches node lines c - 1 .. c + 2 (quadratic B-splines; linear:
   // c .. c + 1); a wall's image reaches one line further.
@@ -39,9 +64,6 @@ void PointBins::build(const std::vector<Vec2>& x, const GridGeometry& grid) {
            std::min(grid.n_cells_z + g, row_max + 3)};
   cells = {std::max(0, column_min - 1), std::min(grid.n_cells_x - 1, column_max + 1), std::max(0, row_min - 1),
            std::min(grid.n_cells_z - 1, row_max + 1)};
-  for (int s = 0; s < n_strips; ++s) begin[s + 1] += begin[s];
-  std::copy(begin.begin(), begin.end() - 1, cursor.begin());
-  for (std::int32_t p = 0; p < n; ++p) points[cursor[strip_of[p]]++] = p;
 }
 
 void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
@@ -53,7 +75,7 @@ void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
   C_next.assign(n_points, Mat2::Zero());
   sigma_next.assign(n_points, Sym3{});
   eps_p_next.assign(n_points, 0.0);
-  block_sum.assign((n_points + reduction_block - 1) / reduction_block + 1, 0.0);
+  block_sum.assign(3 * ((n_points + reduction_block - 1) / reduction_block + 1), 0.0);
   bins.resize(n_points, grid);
 }
 
@@ -85,10 +107,9 @@ inline void for_stencil(const GridGeometry& grid, const Vec2& x, Visit&& visit) 
 template <class Scatter>
 void for_points_by_strip_colour(const PointBins& bins, Scatter&& scatter) {
   for (int colour = 0; colour < 2; ++colour) {
-#pragma omp parallel for schedule(dynamic, 1) if (worth_parallel(bins.points.size()))
-    for (int s = colour; s < bins.n_strips; s += 2) {
+    for_strip_runs(bins, colour, 2, [&](int s) {
       for (std::int32_t k = bins.begin[s]; k < bins.begin[s + 1]; ++k) scatter(bins.points[k]);
-    }
+    });
   }
 }
 

@@ -8,6 +8,9 @@
 // apart never touch the same node: points-to-grid runs the even strips in parallel, then the odd
 // ones. Inside a strip the points are visited in index order, so every node sums its
 // contributions in the same order whatever the thread count.
+#include <omp.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -26,7 +29,8 @@ struct PointBins {
   std::vector<std::int32_t> begin;    // n_strips + 1 offsets into `points`
   std::vector<std::int32_t> points;   // point indices, strip by strip
   std::vector<std::int32_t> strip_of; // scratch: each point's strip
-  std::vector<std::int32_t> cursor;   // scratch: next free place in each strip
+  std::vector<std::int32_t> thread_count;  // scratch: points of each thread in each strip, then
+                                           // the next free place of each thread's points there
   NodeBox reach;                      // the nodes the points' stencils (and wall images) can touch
   // The cells holding points, as a box of cell indices, with one cell of margin (build() and
   // GridGeometry::cell_of round differently on a cell edge); the F-bar sums live on it only.
@@ -35,6 +39,32 @@ struct PointBins {
   void resize(std::size_t n_points, const GridGeometry& grid);
   void build(const std::vector<Vec2>& x, const GridGeometry& grid);
 };
+
+// Calls visit(s) for the strips s = first, first + stride, ... in parallel, each thread taking one
+// contiguous run of them holding about the same number of points. Contiguous runs keep the
+// strips two threads work on at the same time far apart: adjacent same-colour strips are only a
+// few nodes apart in a grid row, and two threads writing them at once share cache lines (with a
+// strip at a time handed out in turn, points-to-grid gained 1.06-1.3 x from a second thread). The
+// runs depend on the thread count, but nothing summed does: a node or cell is written by one
+// strip of a colour only, and a strip always visits its points in the same order.
+template <class Visit>
+void for_strip_runs(const PointBins& bins, int first, int stride, Visit&& visit) {
+#pragma omp parallel if (worth_parallel(bins.points.size()))
+  {
+    const std::int64_t threads = omp_get_num_threads();
+    const std::int64_t thread = omp_get_thread_num();
+    std::int64_t total = 0;
+    for (int s = first; s < bins.n_strips; s += stride) total += bins.begin[s + 1] - bins.begin[s];
+    std::int64_t before = 0;
+    for (int s = first; s < bins.n_strips; s += stride) {
+      const std::int64_t count = bins.begin[s + 1] - bins.begin[s];
+      // The thread whose share of the points holds this strip's middle point.
+      const std::int64_t owner = total == 0 ? 0 : std::min(threads - 1, (2 * before + count) * threads / (2 * total));
+      if (owner == thread) visit(s);
+      before += count;
+    }
+  }
+}
 
 // Per-step scratch arrays, sized once (no allocation in the time loop). A step writes the new
 // point state here and swaps it in only once the step has passed every check, so a failed step
@@ -54,7 +84,7 @@ struct Workspace {
   std::vector<std::int32_t> cell_count;    // reordering the points by cell: a counting sort
   std::vector<double> cell_volume;         // F-bar: sum of point volumes in a cell of bins.cells
   std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell of bins.cells
-  std::vector<double> block_sum;           // deterministic reductions: one partial sum a block
+  std::vector<double> block_sum;           // deterministic reductions: up to 3 partial sums a block
   PointBins bins;
   void resize(std::size_t n_points, const GridGeometry& grid);
   void fit_cells();                        // the F-bar arrays to bins.cells
