@@ -431,11 +431,16 @@ void Simulation::transfer_to_grid() {
   if (!recording_) return;
   // The projection's loss (docs/theory.md, "Energies"): the points' kinetic energy minus the
   // nodes' 1/2 |p_i|^2 / m_i, before the walls add their images.
+  // The material's nodal masses are kept over the reached box only, in the order the serial loop
+  // visits it (grid-to-points visits the same box in the same order); the array grows with the
+  // box, rarely (as the F-bar cell arrays do).
   const double floor = mass_floor();
   double node_energy = 0.0;
+  if (material_node_mass_.size() < reset_box_.size()) material_node_mass_.resize(reset_box_.size());
+  std::size_t k = 0;
   for_each_node(grid_.geometry, reset_box_, false, [&](int node) {
     const double m = grid_.mass[node];
-    material_node_mass_[node] = m;
+    material_node_mass_[k++] = m;
     if (m > floor) node_energy += 0.5 * grid_.momentum[node].squaredNorm() / m;
   });
   step_transfer_loss_ = point_kinetic_energy(points_.v, points_.C) - node_energy;
@@ -458,8 +463,9 @@ TransferResult Simulation::transfer_to_points(bool relaxing) {
     // MUSL's remap below changes no point velocity, so it removes no kinetic energy from the
     // account (it smooths the velocities the strain rate is taken from: the internal work).
     double node_energy = 0.0;
+    std::size_t k = 0;
     for_each_node(grid_.geometry, reset_box_, false, [&](int node) {
-      node_energy += 0.5 * material_node_mass_[node] * grid_.velocity[node].squaredNorm();
+      node_energy += 0.5 * material_node_mass_[k++] * grid_.velocity[node].squaredNorm();
     });
     step_transfer_loss_ += node_energy - point_kinetic_energy(work_.v_next, work_.C_next);
   }
@@ -525,7 +531,7 @@ void Simulation::prepare_points() {
     initial_volume_ += points_.volume0[p];
   }
   work_.resize(points_.size(), grid_.geometry);
-  material_node_mass_.assign(static_cast<std::size_t>(grid_.geometry.n_nodes()), 0.0);
+  material_node_mass_.clear();
   reset_box_ = NodeBox{};
   grid_.reset();
 }

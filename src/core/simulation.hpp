@@ -190,7 +190,8 @@ class Simulation {
   double kinetic_at_release_ = 0.0;
   double transfer_dissipation_ = 0.0;
   // This step's transfer loss, added to transfer_dissipation_ once the step commits; and the
-  // nodal masses of the material alone (before the walls' images), which weigh grid-to-points.
+  // nodal masses of the material alone (before the walls' images), which weigh grid-to-points,
+  // over the nodes of reset_box_ in for_each_node's order.
   double step_transfer_loss_ = 0.0;
   std::vector<double> material_node_mass_;
   double energy_scale_ = 0.0;    // total energy at release with potential above the grid's base

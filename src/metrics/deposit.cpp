@@ -32,27 +32,41 @@ Fronts fronts(const core::Points& points, const DepositProfile& profile, double 
   Fronts result;
   result.front = profile.x_min;
   result.farthest = -std::numeric_limits<double>::infinity();
-  std::vector<std::pair<double, double>> x_mass;
-  x_mass.reserve(points.size());
+  // mass99, the position behind which 99 % of the mass lies: a mass histogram over the profile's
+  // bins finds the bin where the mass behind crosses 99 %, and only that bin's points are sorted
+  // (sorting a copy of every point's (x, m) at each sample cost 16 bytes a point of peak memory).
+  const int n_bins = std::max<int>(1, static_cast<int>(profile.thickness.size()));
+  const auto bin_of = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - profile.x_min) / profile.bin_width)), 0, n_bins - 1);
+  };
+  std::vector<double> bin_mass(static_cast<std::size_t>(n_bins), 0.0);
   double total_mass = 0.0;
   for (std::size_t p = 0; p < points.size(); ++p) {
     const double edge = points.x[p].x() + half_size(points, p);
     result.farthest = std::max(result.farthest, edge);
-    x_mass.emplace_back(points.x[p].x(), points.mass[p]);
     total_mass += points.mass[p];
+    bin_mass[static_cast<std::size_t>(bin_of(points.x[p].x()))] += points.mass[p];
     const int bin = static_cast<int>(std::floor((points.x[p].x() - profile.x_min) / profile.bin_width));
     if (bin >= 0 && bin < static_cast<int>(profile.thickness.size()) && profile.thickness[bin] > threshold_thickness) {
       result.front = std::max(result.front, edge);
     }
   }
-  std::sort(x_mass.begin(), x_mass.end());
+  const double target = 0.99 * total_mass;
   double behind = 0.0;
+  int crossing = 0;
+  while (crossing < n_bins - 1 && behind + bin_mass[static_cast<std::size_t>(crossing)] < target) {
+    behind += bin_mass[static_cast<std::size_t>(crossing)];
+    ++crossing;
+  }
+  std::vector<std::pair<double, double>> x_mass;
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    if (bin_of(points.x[p].x()) == crossing) x_mass.emplace_back(points.x[p].x(), points.mass[p]);
+  }
+  std::sort(x_mass.begin(), x_mass.end());
   for (const auto& [x, m] : x_mass) {
     behind += m;
-    if (behind >= 0.99 * total_mass) {
-      result.mass99 = x;
-      break;
-    }
+    result.mass99 = x;
+    if (behind >= target) break;
   }
   return result;
 }
