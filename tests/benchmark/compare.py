@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """Ratio of a fresh Google Benchmark run to a stored baseline (docs/performance.md).
 
-  build/tests/runout_benchmarks --benchmark_out=fresh.json --benchmark_out_format=json
+  build/tests/runout_benchmarks --benchmark_out=fresh.json --benchmark_out_format=json \
+      --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
   /usr/bin/python3 tests/benchmark/compare.py fresh.json [tests/benchmark/baseline.json]
 
-Prints, for every benchmark in both files, baseline time / fresh time (above 1: faster than the
+Prints, for every benchmark in both files (the median of the repetitions when there are several),
+baseline time / fresh time (above 1: faster than the
 baseline) on real and CPU time, and the load each was measured under. The machine is shared:
 compare runs made in similar conditions, and prefer CPU time when the load differs.
 """
@@ -16,8 +18,12 @@ import sys
 def load(path):
     with open(path) as file:
         data = json.load(file)
-    benchmarks = {b["name"]: b for b in data["benchmarks"] if b.get("run_type", "iteration") == "iteration"}
-    return data.get("context", {}), benchmarks
+    runs = data["benchmarks"]
+    # With --benchmark_repetitions, the medians; otherwise each benchmark's single run.
+    medians = {b["run_name"]: b for b in runs if b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median"}
+    if medians:
+        return data.get("context", {}), medians
+    return data.get("context", {}), {b["name"]: b for b in runs if b.get("run_type", "iteration") == "iteration"}
 
 
 def main():
