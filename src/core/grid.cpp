@@ -10,18 +10,15 @@ int GridGeometry::cell_of(const Vec2& x) const {
   return i + j * n_cells_x;
 }
 
-Grid::Grid(const GridGeometry& geometry_in) : geometry(geometry_in) {
-  const auto n = static_cast<std::size_t>(geometry.n_nodes());
-  mass.assign(n, 0.0);
-  momentum.assign(n, Vec2::Zero());
-  velocity.assign(n, Vec2::Zero());
-}
+Grid::Grid(const GridGeometry& geometry_in) : geometry(geometry_in) { reset(); }
 
+// Fresh zero pages rather than writing zeros: nothing is resident until a step writes it.
 void Grid::reset() {
-  if (velocity.empty()) velocity.swap(force);
-  std::fill(mass.begin(), mass.end(), 0.0);
-  std::fill(momentum.begin(), momentum.end(), Vec2::Zero());
-  std::fill(velocity.begin(), velocity.end(), Vec2::Zero());
+  const auto n = static_cast<std::size_t>(geometry.n_nodes());
+  mass = GridArray<double>(n);
+  momentum = GridArray<Vec2>(n);
+  velocity = GridArray<Vec2>(n);
+  force = GridArray<Vec2>();
 }
 
 NodeBox NodeBox::united(const NodeBox& other) const {

@@ -3,8 +3,14 @@
 // force and velocity, reset every step. One ring of ghost nodes lies outside the domain, so that the
 // quadratic B-spline stencil of a point anywhere inside the domain stays on the grid; the walls use
 // the ghosts as mirror images (free slip) or as contact nodes.
+#include <sys/mman.h>
+
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "material/tensor.hpp"
@@ -67,16 +73,46 @@ void for_each_node(const GridGeometry& geometry, const NodeBox& box, bool parall
   }
 }
 
+// Memory the operating system hands out zeroed (anonymous pages), for arrays over the whole grid:
+// default construction writes nothing, so a page holds resident memory only once the material
+// reaches its nodes (the grid covers the whole domain, the material a part of it; docs/
+// performance.md, "Memory per point"). For element types whose zero is all zero bits.
+template <class T>
+struct ZeroPageAllocator {
+  static_assert(std::is_trivially_destructible_v<T>);  // doubles and Eigen vectors of doubles
+  using value_type = T;
+  ZeroPageAllocator() = default;
+  template <class U>
+  ZeroPageAllocator(const ZeroPageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    void* memory = mmap(nullptr, n * sizeof(T), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (memory == MAP_FAILED) throw std::bad_alloc();
+    return static_cast<T*>(memory);
+  }
+  void deallocate(T* p, std::size_t n) noexcept { munmap(p, n * sizeof(T)); }
+  // Value-initialisation (a vector's resize or sized constructor): the fresh page is zero already.
+  template <class U>
+  void construct(U*) noexcept {}
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  friend bool operator==(const ZeroPageAllocator&, const ZeroPageAllocator&) { return true; }
+};
+
+template <class T>
+using GridArray = std::vector<T, ZeroPageAllocator<T>>;
+
 struct Grid {
   GridGeometry geometry;
-  std::vector<double> mass;
-  std::vector<Vec2> momentum;
+  GridArray<double> mass;
+  GridArray<Vec2> momentum;
   // The force and the velocity share one array, 16 bytes a node fewer (docs/performance.md,
   // "Memory per point"): it is the force from a reset to the velocities, which use the force up
   // and overwrite it node by node (velocities_from_force), then the velocity until the next reset.
   // The vector that does not hold the array is empty.
-  std::vector<Vec2> force;
-  std::vector<Vec2> velocity;
+  GridArray<Vec2> force;
+  GridArray<Vec2> velocity;
 
   explicit Grid(const GridGeometry& geometry_in = {});
   // Zeroes every node; the shared array is then the (zero) velocity.

@@ -15,8 +15,25 @@ void Points::add(const Vec2& position, double area, double density, int material
   volume0.push_back(area);
   sigma.push_back(Sym3{});
   eps_p.push_back(0.0);
+  opening.push_back(0.0);
   material.push_back(material_id);
   zone.push_back(zone_id);
+}
+
+void Points::reserve(std::size_t n) {
+  x.reserve(n);
+  x_start.reserve(n);
+  v.reserve(n);
+  C.reserve(n);
+  F.reserve(n);
+  mass.reserve(n);
+  volume0.reserve(n);
+  sigma.reserve(n);
+  eps_p.reserve(n);
+  opening.reserve(n);
+  material.reserve(n);
+  zone.reserve(n);
+  id.reserve(n);
 }
 
 namespace {
@@ -41,6 +58,7 @@ void permute(Points& points, const std::vector<std::int32_t>& order, const Permu
   permute_field(points.volume0, order, scratch.real);
   permute_field(points.sigma, order, scratch.sym3);
   permute_field(points.eps_p, order, scratch.real);
+  permute_field(points.opening, order, scratch.real);
   permute_field(points.material, order, scratch.integer);
   permute_field(points.zone, order, scratch.integer);
   permute_field(points.id, order, scratch.integer);
@@ -56,6 +74,7 @@ void shrink_to_fit(Points& points) {
   points.volume0.shrink_to_fit();
   points.sigma.shrink_to_fit();
   points.eps_p.shrink_to_fit();
+  points.opening.shrink_to_fit();
   points.material.shrink_to_fit();
   points.zone.shrink_to_fit();
   points.id.shrink_to_fit();

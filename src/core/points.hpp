@@ -19,6 +19,7 @@ struct Points {
   std::vector<double> volume0;     // initial area, m2 (volume per metre of width)
   std::vector<Sym3> sigma;         // effective stress, Pa, tension positive
   std::vector<double> eps_p;       // equivalent plastic strain
+  std::vector<double> opening;     // volumetric strain opened at the tension cut-off, not yet closed
   std::vector<std::int32_t> material;  // index into the scene's materials
   std::vector<std::int32_t> zone;      // index into the scene's zones
   std::vector<std::int32_t> id;        // the point's number at seeding: its name in every frame,
@@ -27,6 +28,7 @@ struct Points {
   std::size_t size() const { return x.size(); }
   double volume(std::size_t p) const { return volume0[p] * F[p].determinant(); }
   void add(const Vec2& position, double area, double density, int material_id, int zone_id);
+  void reserve(std::size_t n);  // room for n points in every field (exactly: no growth by doubling)
 };
 
 // Buffers of the points' size to reorder through without allocating (borrowed from the solver's

@@ -82,7 +82,11 @@ void Simulation::seed_zones() {
   for (std::size_t zone_id = 0; zone_id < scene_.zones.size(); ++zone_id) {
     const auto& zone = scene_.zones[zone_id];
     const auto& material = scene_.materials[zone.material];
-    for (const auto& seed : geometry::seed_polygon(zone.polygon, spacing, method)) {
+    const auto seeds = geometry::seed_polygon(zone.polygon, spacing, method);
+    // Exactly the room needed: grown by doubling, the fields would peak at up to twice their size
+    // (and the allocator keeps what it was given), a third of the peak memory at 160k points.
+    points_.reserve(points_.size() + seeds.size());
+    for (const auto& seed : seeds) {
       points_.add(seed.position, seed.area, material.density, zone.material, static_cast<int>(zone_id));
     }
   }
@@ -133,7 +137,7 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
     grid_.force[node] = m > floor ? Vec2((grid_.momentum[node] + dt * grid_.force[node]) / m) : Vec2::Zero();
   });
   grid_.velocities_from_force();
-  std::vector<Vec2>& v = grid_.velocity;
+  GridArray<Vec2>& v = grid_.velocity;
   boundaries_.apply_wall_velocities(grid_, dt, recording_);
   if (!relaxing) return;
   // Relaxation: the unbalanced force is the undamped force as the walls leave it; local (Cundall)
@@ -276,14 +280,17 @@ Simulation::StepSums Simulation::update_stress(double dt) {
       lower_to(inverted, static_cast<std::int64_t>(p));
       work_.sigma_next[p] = points_.sigma[p];
       work_.eps_p_next[p] = points_.eps_p[p];
+      work_.opening_next[p] = points_.opening[p];
     } else {
       const ObjectiveIncrement increment = objective_increment(dF);
       const MaterialState rotated{rotate(points_.sigma[p], increment.rotation), points_.eps_p[p]};
       const auto& model = scene_.materials[active_material(p)].model;
-      const MaterialState updated = update(model, rotated, increment.d_eps);
+      const OpeningUpdate opened = update_with_opening(model, rotated, points_.opening[p], increment.d_eps);
+      const MaterialState& updated = opened.state;
       const Mat2 F_next = dF * points_.F[p];
       work_.sigma_next[p] = updated.sigma;
       work_.eps_p_next[p] = updated.eps_p;
+      work_.opening_next[p] = opened.opening;
       const double volume = points_.volume0[p] * F_next.determinant();
       terms[0] = volume * 0.5 * contract(rotated.sigma + updated.sigma, increment.d_eps);
     }
@@ -374,6 +381,7 @@ void Simulation::commit_new_state(double dt) {
   std::swap(points_.C, work_.C_next);
   std::swap(points_.sigma, work_.sigma_next);
   std::swap(points_.eps_p, work_.eps_p_next);
+  std::swap(points_.opening, work_.opening_next);
 }
 
 double Simulation::step() {
@@ -654,7 +662,8 @@ void Simulation::restore(const SimulationState& state) {
   const std::size_t n = saved.size();
   const bool complete = saved.x_start.size() == n && saved.v.size() == n && saved.C.size() == n &&
                         saved.F.size() == n && saved.mass.size() == n && saved.volume0.size() == n &&
-                        saved.sigma.size() == n && saved.eps_p.size() == n && saved.material.size() == n &&
+                        saved.sigma.size() == n && saved.eps_p.size() == n && saved.opening.size() == n &&
+                        saved.material.size() == n &&
                         saved.zone.size() == n && saved.id.size() == n;
   if (!complete) throw std::invalid_argument("the saved state's point fields differ in length");
   points_ = saved;

@@ -75,6 +75,7 @@ void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
   C_next.assign(n_points, Mat2::Zero());
   sigma_next.assign(n_points, Sym3{});
   eps_p_next.assign(n_points, 0.0);
+  opening_next.assign(n_points, 0.0);
   block_sum.assign(3 * ((n_points + reduction_block - 1) / reduction_block + 1), 0.0);
   bins.resize(n_points, grid);
 }

@@ -78,6 +78,7 @@ struct Workspace {
   std::vector<Mat2> C_next;
   std::vector<Sym3> sigma_next;
   std::vector<double> eps_p_next;
+  std::vector<double> opening_next;
   // Arrays over cells cover only the box the points occupy (bins.cells; for cell_count, the strips
   // they occupy), not the whole domain: they grow when the material reaches a larger box than
   // before, the only allocation in the time loop, rare and amortised (docs/performance.md).

@@ -269,6 +269,7 @@ void write_points(hid_t file, const core::Points& points) {
   write_array(group, "volume0", points.volume0, 1, "m2");
   write_stresses(group, "sigma", points.sigma, "Pa");
   write_array(group, "eps_p", points.eps_p, 1, "1");
+  write_array(group, "opening", points.opening, 1, "1 (volumetric strain opened at the tension cut-off)");
   write_array(group, "material", points.material, 1, "index into the scene's materials");
   write_array(group, "zone", points.zone, 1, "index into the scene's zones");
   write_array(group, "id", points.id, 1, "the point's number at seeding");
@@ -552,6 +553,7 @@ core::Points read_points(const Reader& reader, hid_t file) {
   points.volume0 = reader.array<double>(group, where, "volume0", 1, n);
   points.sigma = unflatten_stresses(reader.array<double>(group, where, "sigma", 4, n));
   points.eps_p = reader.array<double>(group, where, "eps_p", 1, n);
+  points.opening = reader.array<double>(group, where, "opening", 1, n);
   points.material = reader.array<std::int32_t>(group, where, "material", 1, n);
   points.zone = reader.array<std::int32_t>(group, where, "zone", 1, n);
   points.id = reader.array<std::int32_t>(group, where, "id", 1, n);

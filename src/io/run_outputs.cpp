@@ -148,7 +148,7 @@ void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metri
   const auto& points = simulation.points();
   const std::size_t n = points.size();
   std::vector<double> positions(2 * n), velocity(2 * n), displacement(2 * n), stress(4 * n), plastic_strain(n),
-      volume(n), pressure(n);
+      opening(n), volume(n), pressure(n);
   std::vector<std::int32_t> material(n), flowing(n), id(n);
   const double flowing_speed = recorder.flowing_speed();
   for (std::size_t p = 0; p < n; ++p) {
@@ -164,6 +164,7 @@ void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metri
     stress[4 * p + 2] = s.xz;
     stress[4 * p + 3] = s.yy;
     plastic_strain[p] = points.eps_p[p];
+    opening[p] = points.opening[p];
     volume[p] = points.volume(p);
     pressure[p] = -s.trace() / 3.0;
     material[p] = points.material[p];
@@ -176,7 +177,7 @@ void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metri
   write_points_vtp(folder_ / points_file, positions,
                    {vector_xz_field("velocity", velocity), vector_xz_field("displacement", displacement),
                     plane_strain_tensor_field("effective_stress", stress), scalar_field("plastic_strain", plastic_strain),
-                    scalar_field("volume", volume), scalar_field("mean_pressure", pressure)},
+                    scalar_field("opening", opening), scalar_field("volume", volume), scalar_field("mean_pressure", pressure)},
                    {{"id", id}, {"material", material}, {"flowing", flowing}}, provenance);
 
   const auto& grid = simulation.grid();
@@ -197,7 +198,7 @@ void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metri
   // The nodal mass as the walls leave it: near a wall it includes the mirror image of the material
   // (docs/theory.md, "Walls and base"), hence the name.
   write_grid_vti(folder_ / grid_file, node_grid,
-                 {scalar_field("mass_with_wall_images", grid.mass), vector_xz_field("velocity", node_velocity)},
+                 {scalar_field("mass_with_wall_images", std::vector<double>(grid.mass.begin(), grid.mass.end())), vector_xz_field("velocity", node_velocity)},
                  {}, provenance);
 
   const double time = simulation.time();

@@ -1,5 +1,9 @@
 #include "material/material.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace runout {
 
 namespace {
@@ -30,6 +34,46 @@ UpdateWithTangent update_with_tangent(const LinearElastic& model, const Material
 UpdateWithTangent update_with_tangent(const ConstitutiveModel& model, const MaterialState& state,
                                       const Sym3& d_eps) {
   return std::visit([&](const auto& m) { return update_with_tangent(m, state, d_eps); }, model);
+}
+
+double tension_limit(const ConstitutiveModel& model, double eps_p) {
+  if (const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&model)) return effective_tension_cutoff(*mohr_coulomb, eps_p);
+  return std::numeric_limits<double>::infinity();
+}
+
+namespace {
+
+// The largest principal value of a plane-strain stress (in-plane pair and out-of-plane yy).
+double largest_principal(const Sym3& s) {
+  const double mean = 0.5 * (s.xx + s.zz);
+  const double radius = std::hypot(0.5 * (s.xx - s.zz), s.xz);
+  return std::max(mean + radius, s.yy);
+}
+
+}  // namespace
+
+OpeningUpdate update_with_opening(const ConstitutiveModel& model, const MaterialState& state, double opening,
+                                  const Sym3& d_eps) {
+  // Compression closes the opening first: that much of the increment's (in-plane, isotropic)
+  // volumetric part loads no contact.
+  const double volumetric = d_eps.trace();
+  const double closed = volumetric < 0.0 ? std::min(opening, -volumetric) : 0.0;
+  Sym3 loading = d_eps;
+  loading.xx += 0.5 * closed;
+  loading.zz += 0.5 * closed;
+  const MaterialState updated = update(model, state, loading);
+  // At the cut-off, the volumetric strain beyond the elastic change of the mean stress opens.
+  double opened = 0.0;
+  const double limit = tension_limit(model, updated.eps_p);
+  if (std::isfinite(limit)) {
+    const double scale = std::abs(limit) + std::max({std::abs(updated.sigma.xx), std::abs(updated.sigma.zz),
+                                                     std::abs(updated.sigma.xz), std::abs(updated.sigma.yy)});
+    if (largest_principal(updated.sigma) >= limit - 1e-9 * scale) {
+      const double elastic = (updated.sigma.trace() - state.sigma.trace()) / (3.0 * bulk_modulus(model));
+      opened = std::max(0.0, loading.trace() - elastic);
+    }
+  }
+  return {updated, opening - closed + opened};
 }
 
 double bulk_modulus(const ConstitutiveModel& model) {

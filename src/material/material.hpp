@@ -25,6 +25,23 @@ UpdateWithTangent update_with_tangent(const LinearElastic& model, const Material
 UpdateWithTangent update_with_tangent(const ConstitutiveModel& model, const MaterialState& state,
                                       const Sym3& d_eps);
 
+// A granular material's grains part where it is pulled apart (docs/theory.md, "Opening and
+// closing"). Where the return caps the stress at the tension cut-off, the volumetric strain it
+// takes beyond the elastic one is the grains moving apart: `opening` (>= 0, a volumetric strain)
+// keeps it. A later compression closes the opening first, the contacts unloaded, and loads them
+// only once it is closed. Without this the parted volume stays as a permanent plastic dilation,
+// and material that came apart in the collapse lands at its expanded volume (the column of
+// a = 20 gained 22 % of its volume). Dilation in shear (psi > 0) is not an opening.
+struct OpeningUpdate {
+  MaterialState state;
+  double opening = 0.0;
+};
+OpeningUpdate update_with_opening(const ConstitutiveModel& model, const MaterialState& state, double opening,
+                                  const Sym3& d_eps);
+
+// The largest tensile principal stress the model carries at eps_p, Pa (infinity when none caps it).
+double tension_limit(const ConstitutiveModel& model, double eps_p);
+
 double bulk_modulus(const ConstitutiveModel& model);   // K, Pa
 double shear_modulus(const ConstitutiveModel& model);  // G, Pa
 double p_wave_modulus(const ConstitutiveModel& model); // K + 4 G / 3, Pa: c_p = sqrt(M / rho) for the CFL step

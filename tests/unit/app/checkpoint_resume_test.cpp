@@ -115,7 +115,7 @@ void expect_same_run(const fs::path& reference, const fs::path& resumed) {
       differing += !same_bits(u.x[p][i], v.x[p][i]) + !same_bits(u.v[p][i], v.v[p][i]);
     }
     differing += !same_bits(u.sigma[p].xx, v.sigma[p].xx) + !same_bits(u.sigma[p].xz, v.sigma[p].xz) +
-                 !same_bits(u.eps_p[p], v.eps_p[p]) + !same_bits(u.F[p](0, 1), v.F[p](0, 1));
+                 !same_bits(u.eps_p[p], v.eps_p[p]) + !same_bits(u.opening[p], v.opening[p]) + !same_bits(u.F[p](0, 1), v.F[p](0, 1));
   }
   EXPECT_EQ(differing, 0) << "point values that differ between the runs";
 }
@@ -259,7 +259,7 @@ TEST_F(CheckpointResume, AFailedRunKeepsItsLastGoodStateAndIsNotResumed) {
   ScratchFolder scratch("resume_failed");
   const fs::path output = scratch / "out";
   const std::vector<std::string> unstable = {"run", test_data("sites/tiny_step").string(), "-o", output.string(), "-q",
-                                             "--set", "solver.cfl=1", "--set", "grid.shape_function=linear", "--set",
+                                             "--set", "solver.debug_time_step_s=2e-3", "--set", "grid.shape_function=linear", "--set",
                                              "solver.velocity_transfer=pic", "--set", "solver.end_time_s=0.1"};
   const ProcessResult failed = run_runout(unstable, scratch.path());
   ASSERT_EQ(failed.exit_status, 3) << failed.err;

@@ -1,12 +1,15 @@
 // A run whose simulation cannot go on: exit status 3 (main.cpp), the reason on stderr and in the
 // log, and the outputs up to the failure kept (metrics.json says why the run stopped).
 //
-// The trigger: solver.cfl = 1 with linear shape functions and PIC transfer. For bilinear
-// elements with lumped mass the explicit step is stable up to dt = h / (sqrt(2) c_p) in 2-D (the
-// highest mode of a square element has omega = 2 sqrt(2) c_p / h; Belytschko, Liu & Moran 2000,
-// "Nonlinear finite elements for continua and structures", sect. 6.3), so a step of h / c_p is
-// beyond it by sqrt(2) and the column blows up: points are flung out of the top of the grid
-// within 0.03 s. (The quadratic B-splines and APIC of the default set-up survive this step here.)
+// The trigger: a forced step (solver.debug_time_step_s) of 2 ms with linear shape functions and
+// PIC transfer. For bilinear elements with lumped mass the explicit step is stable up to
+// dt = h / (sqrt(2) c_p) in 2-D (the highest mode of a square element has omega = 2 sqrt(2) c_p / h;
+// Belytschko, Liu & Moran 2000, "Nonlinear finite elements for continua and structures", sect.
+// 6.3): here h / c_p is 0.54 ms, so 2 ms is 5 times the limit, and the energy guard stops the run
+// within 0.02 s. (A step of exactly h / c_p, sqrt(2) beyond the limit, used to fling points out
+// of the grid; since parted grains close again at no stress (docs/theory.md, "Opening and
+// closing"), that milder instability stays bounded in this short window and is not a sure
+// trigger.)
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,7 +32,7 @@ TEST(FailedRun, ExitsWithStatus3AndKeepsTheOutputsSoFar) {
   ScratchFolder scratch("failed_run");
   const fs::path output = scratch / "out";
   const ProcessResult result = run_runout(
-      {"run", test_data("sites/tiny_step").string(), "-o", output.string(), "-q", "--set", "solver.cfl=1", "--set",
+      {"run", test_data("sites/tiny_step").string(), "-o", output.string(), "-q", "--set", "solver.debug_time_step_s=2e-3", "--set",
        "grid.shape_function=linear", "--set", "solver.velocity_transfer=pic", "--set", "solver.end_time_s=0.1"},
       scratch.path());
   EXPECT_EQ(result.exit_status, 3) << result.err;

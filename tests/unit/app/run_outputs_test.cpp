@@ -281,7 +281,7 @@ TEST_F(TinyRun, PointFramesHoldEveryFieldOfEveryPoint) {
   const struct {
     const char* name;
     int components;
-  } fields[] = {{"velocity", 3},     {"displacement", 3},  {"effective_stress", 6}, {"plastic_strain", 1},
+  } fields[] = {{"velocity", 3},     {"displacement", 3},  {"effective_stress", 6}, {"plastic_strain", 1}, {"opening", 1},
                 {"volume", 1},       {"mean_pressure", 1}, {"material", 1},         {"flowing", 1},
                 {"id", 1}};
   std::vector<vtkSmartPointer<vtkPolyData>> frames;

@@ -80,6 +80,7 @@ Checkpoint example_checkpoint(int n_points) {
     points.volume0.push_back(marker(7, p, 0));
     points.sigma.push_back({-marker(8, p, 0), -marker(8, p, 1), marker(8, p, 2), -marker(8, p, 3)});
     points.eps_p.push_back(p == 0 ? subnormal : marker(9, p, 0));
+    points.opening.push_back(marker(11, p, 0));
     points.material.push_back(p % 3);
     points.zone.push_back(-p);
     points.id.push_back(7 * p + 3);
@@ -173,6 +174,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_TRUE(same_bits(s.points.sigma[p].xz, t.points.sigma[p].xz));
     EXPECT_TRUE(same_bits(s.points.sigma[p].yy, t.points.sigma[p].yy));
     EXPECT_TRUE(same_bits(s.points.eps_p[p], t.points.eps_p[p]));
+    EXPECT_TRUE(same_bits(s.points.opening[p], t.points.opening[p]));
     EXPECT_EQ(s.points.material[p], t.points.material[p]);
     EXPECT_EQ(s.points.zone[p], t.points.zone[p]);
     EXPECT_EQ(s.points.id[p], t.points.id[p]);
