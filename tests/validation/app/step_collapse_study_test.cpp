@@ -66,6 +66,9 @@ TEST(ValidationSubset, CoarseRunoutLiesWithinC2009PlusTheMeasuredCoarseGridError
   // "Convergence"): a = 3.2, h = 26.8 mm (L_ini / 7): delta_L = 0.674 m against 0.894 m extrapolated
   // from 26.8, 12.5 and 6.25 mm (observed order 1.86): 24.7 %; a = 10, h = 25 mm: 0.931 m against
   // 1.030 m at 6.25 mm (not yet in the asymptotic range, so the finest run stands in): 9.6 %.
+  // Kept since the opening of parted grains (docs/theory.md), 2026-12-14: the coarse runs give
+  // 0.667 m and 0.904 m, 19.4 % and 4.9 % below their 12.5 mm values (0.828, 0.950 m), the finer
+  // sizes of the rerun still pending; the errors against the finest will be larger, as before.
   const Expectation row12{"12", 0.247};
   const Expectation row23{"23", 0.096};
   for (const Expectation& expected : {row12, row23}) {
