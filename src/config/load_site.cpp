@@ -835,6 +835,21 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
                             "it a friction angle or a cohesion",
                             *schema::find_site_key("base.layer_cohesion_kPa")));
   }
+  // The lowest points lie half a point spacing above the base (h as the scene rounds it, a whole
+  // number of cells across the column): a thinner layer would hold none and weaken nothing.
+  if (site.base.model == BaseModel::weak_layer && site.base.layer_thickness > 0.0) {
+    const double h = column_width / std::max(1.0, std::round(column_width / cell_size));
+    const double lowest_points = h / (2.0 * site.grid.points_per_cell);
+    if (site.base.layer_thickness < lowest_points) {
+      const Entry* where = document.find("base.layer_thickness_m");
+      throw ConfigError(where ? where->file : document.file, where ? where->line : 0, "base.layer_thickness_m",
+                        about("must be at least the height of the lowest points above the base, h / (2 "
+                              "points_per_cell) = " + format_number(lowest_points) +
+                                  " m (got " + format_number(site.base.layer_thickness) +
+                                  "), or the layer holds no point; or set 0 and use base.layer_cells",
+                              *schema::find_site_key("base.layer_thickness_m")));
+    }
+  }
   if (site.step.domain_length > 0.0 && site.step.domain_length <= column_width) {
     const Entry* domain = document.find("step.domain_length_m");
     throw ConfigError(domain->file, domain->line, domain->path,

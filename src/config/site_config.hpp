@@ -73,6 +73,7 @@ struct BaseConfig {
   double friction_angle = 30.0 * 3.14159265358979323846 / 180.0;  // rad
   double layer_cohesion = 1.0;      // Pa, weak_layer only
   int layer_cells = 1;              // weak layer thickness in cells
+  double layer_thickness = 0.0;     // m, weak layer thickness; 0 = layer_cells cells
 };
 
 struct WallsConfig {

@@ -184,6 +184,10 @@ std::vector<SiteKey> make_site_keys() {
   keys.push_back(integer<S>("base.layer_cells", closed(1, 4),
                             [](auto& s) -> auto& { return s.base.layer_cells; },
                             "Thickness of the weak layer in cells (weak_layer only)."));
+  keys.push_back(real<S>("base.layer_thickness_m", metre, closed(0, 100),
+                         [](auto& s) -> auto& { return s.base.layer_thickness; },
+                         "Thickness of the weak layer in metres (weak_layer only), the same at every cell size; "
+                         "0 = base.layer_cells cells. At least the height of the lowest points, h / (2 points_per_cell)."));
   // [walls]
   keys.push_back(real<S>("walls.back_friction_angle_deg", degree, closed(0, 89),
                          [](auto& s) -> auto& { return s.walls.back_friction_angle; },

@@ -85,7 +85,7 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   } else {
     base.friction_coefficient = infinite_friction;
     scene.weak_layer.active = true;
-    scene.weak_layer.top = site.base.layer_cells * h;
+    scene.weak_layer.top = site.base.layer_thickness > 0.0 ? site.base.layer_thickness : site.base.layer_cells * h;
     const int n_materials = static_cast<int>(scene.materials.size());
     for (int id = 0; id < n_materials; ++id) {
       scene.weak_layer.weakened_of.push_back(static_cast<int>(scene.materials.size()));
@@ -130,8 +130,11 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   }
   physics.active.push_back(site.base.model == config::BaseModel::coulomb
                                ? "Coulomb friction on the base (phi_b = " + degrees(site.base.friction_angle) + ")"
-                               : "no-slip base with a weakened layer " + std::to_string(site.base.layer_cells) +
-                                     " cell(s) thick (phi_b = " + degrees(site.base.friction_angle) + ")");
+                               : "no-slip base with a weakened layer " +
+                                     (site.base.layer_thickness > 0.0
+                                          ? (std::ostringstream() << site.base.layer_thickness << " m").str()
+                                          : std::to_string(site.base.layer_cells) + " cell(s)") +
+                                     " thick (phi_b = " + degrees(site.base.friction_angle) + ")");
   physics.active.push_back(back.kind == WallKind::mirror ? "free-slip back wall (mirror)" : "Coulomb back wall");
   physics.active.push_back(std::string(site.initial.method == config::InitialStress::k0 ? "K0" : "gravity") +
                            " initial stress, then damped relaxation with the gate closed");

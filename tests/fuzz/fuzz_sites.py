@@ -62,6 +62,7 @@ EDGE_VALUES = {
     "grid.cell_size_m": ["1e-320", "1e-9", "1e-5", "100", "0.0001"],
     "grid.points_per_cell": ["6", "1"],
     "base.layer_cells": ["4", "1"],
+    "base.layer_thickness_m": ["0.0001", "0.02", "-1"],
     "base.model": ['"weak_layer"'],
     "base.friction_angle_deg": ["89", "0", "1e-320"],
     "base.layer_cohesion_kPa": ["1e6", "0", "1e-320"],

@@ -72,6 +72,7 @@ TEST(LoadSite, MinimalSiteTakesTheDocumentedDefaults) {
   EXPECT_NEAR(site.base.friction_angle, 30.0 * degree, tight);
   EXPECT_NEAR(site.base.layer_cohesion, 1.0, tight);  // 0.001 kPa
   EXPECT_EQ(site.base.layer_cells, 1);
+  EXPECT_EQ(site.base.layer_thickness, 0.0);
   EXPECT_EQ(site.walls.back_friction_angle, 0.0);
   EXPECT_EQ(site.walls.gate_removal_time, 0.0);
   EXPECT_EQ(site.grid.cell_size, 0.0125);
