@@ -76,7 +76,9 @@ void for_each_node(const GridGeometry& geometry, const NodeBox& box, bool parall
 // Memory the operating system hands out zeroed (anonymous pages), for arrays over the whole grid:
 // default construction writes nothing, so a page holds resident memory only once the material
 // reaches its nodes (the grid covers the whole domain, the material a part of it; docs/
-// performance.md, "Memory per point"). For element types whose zero is all zero bits.
+// performance.md, "Memory per point"). For element types whose zero is all zero bits, and for
+// vectors sized once, at construction: growing one again within its capacity (after a shrink or
+// a clear) would not zero the reused elements. Grid::reset() therefore builds fresh arrays.
 template <class T>
 struct ZeroPageAllocator {
   static_assert(std::is_trivially_destructible_v<T>);  // doubles and Eigen vectors of doubles
