@@ -1,4 +1,5 @@
 #include "material/material.hpp"
+#include "material/principal.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,17 +42,6 @@ double tension_limit(const ConstitutiveModel& model, double eps_p) {
   return std::numeric_limits<double>::infinity();
 }
 
-namespace {
-
-// The largest principal value of a plane-strain stress (in-plane pair and out-of-plane yy).
-double largest_principal(const Sym3& s) {
-  const double mean = 0.5 * (s.xx + s.zz);
-  const double radius = std::hypot(0.5 * (s.xx - s.zz), s.xz);
-  return std::max(mean + radius, s.yy);
-}
-
-}  // namespace
-
 OpeningUpdate update_with_opening(const ConstitutiveModel& model, const MaterialState& state, double opening,
                                   const Sym3& d_eps) {
   // Compression closes the opening first: that much of the increment's (in-plane, isotropic)
@@ -68,7 +58,7 @@ OpeningUpdate update_with_opening(const ConstitutiveModel& model, const Material
   if (std::isfinite(limit)) {
     const double scale = std::abs(limit) + std::max({std::abs(updated.sigma.xx), std::abs(updated.sigma.zz),
                                                      std::abs(updated.sigma.xz), std::abs(updated.sigma.yy)});
-    if (largest_principal(updated.sigma) >= limit - 1e-9 * scale) {
+    if (principal_stresses(updated.sigma)[0] >= limit - 1e-9 * scale) {
       const double elastic = (updated.sigma.trace() - state.sigma.trace()) / (3.0 * bulk_modulus(model));
       opened = std::max(0.0, loading.trace() - elastic);
     }

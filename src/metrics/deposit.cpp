@@ -36,17 +36,16 @@ Fronts fronts(const core::Points& points, const DepositProfile& profile, double 
   // bins finds the bin where the mass behind crosses 99 %, and only that bin's points are sorted
   // (sorting a copy of every point's (x, m) at each sample cost 16 bytes a point of peak memory).
   const int n_bins = std::max<int>(1, static_cast<int>(profile.thickness.size()));
-  const auto bin_of = [&](double x) {
-    return std::clamp(static_cast<int>(std::floor((x - profile.x_min) / profile.bin_width)), 0, n_bins - 1);
-  };
+  const auto raw_bin = [&](double x) { return static_cast<int>(std::floor((x - profile.x_min) / profile.bin_width)); };
+  const auto bin_of = [&](double x) { return std::clamp(raw_bin(x), 0, n_bins - 1); };
   std::vector<double> bin_mass(static_cast<std::size_t>(n_bins), 0.0);
   double total_mass = 0.0;
   for (std::size_t p = 0; p < points.size(); ++p) {
     const double edge = points.x[p].x() + half_size(points, p);
     result.farthest = std::max(result.farthest, edge);
     total_mass += points.mass[p];
-    bin_mass[static_cast<std::size_t>(bin_of(points.x[p].x()))] += points.mass[p];
-    const int bin = static_cast<int>(std::floor((points.x[p].x() - profile.x_min) / profile.bin_width));
+    const int bin = raw_bin(points.x[p].x());
+    bin_mass[static_cast<std::size_t>(std::clamp(bin, 0, n_bins - 1))] += points.mass[p];
     if (bin >= 0 && bin < static_cast<int>(profile.thickness.size()) && profile.thickness[bin] > threshold_thickness) {
       result.front = std::max(result.front, edge);
     }
