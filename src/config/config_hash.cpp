@@ -38,7 +38,10 @@ template <class Config>
 void dump_keys(const std::vector<schema::KeySpec<Config>>& keys, const Config& config, const std::string& prefix,
                std::vector<std::string>& lines) {
   for (const auto& key : keys) {
-    if (key.get) lines.push_back(prefix + key.path + " = " + canonical_text(key.get(config)));
+    if (!key.get) continue;
+    const schema::Value value = key.get(config);
+    if (key.hash_omitted_at && canonical_text(value) == canonical_text(*key.hash_omitted_at)) continue;
+    lines.push_back(prefix + key.path + " = " + canonical_text(value));
   }
 }
 

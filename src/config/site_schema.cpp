@@ -121,6 +121,12 @@ Key with_alternative(Key key, std::string alternative) {
 }
 
 template <class Key>
+Key added_later(Key key, Value value_before) {
+  key.hash_omitted_at = std::move(value_before);
+  return key;
+}
+
+template <class Key>
 Key without_get(Key key) {
   key.get = nullptr;
   return key;
@@ -184,10 +190,11 @@ std::vector<SiteKey> make_site_keys() {
   keys.push_back(integer<S>("base.layer_cells", closed(1, 4),
                             [](auto& s) -> auto& { return s.base.layer_cells; },
                             "Thickness of the weak layer in cells (weak_layer only)."));
-  keys.push_back(real<S>("base.layer_thickness_m", metre, closed(0, 100),
-                         [](auto& s) -> auto& { return s.base.layer_thickness; },
-                         "Thickness of the weak layer in metres (weak_layer only), the same at every cell size; "
-                         "0 = base.layer_cells cells. At least the height of the lowest points, h / (2 points_per_cell)."));
+  keys.push_back(added_later(
+      real<S>("base.layer_thickness_m", metre, closed(0, 100), [](auto& s) -> auto& { return s.base.layer_thickness; },
+              "Thickness of the weak layer in metres (weak_layer only), the same at every cell size; "
+              "0 = base.layer_cells cells. At least the height of the lowest points, h / (2 points_per_cell)."),
+      0.0));
   // [walls]
   keys.push_back(real<S>("walls.back_friction_angle_deg", degree, closed(0, 89),
                          [](auto& s) -> auto& { return s.walls.back_friction_angle; },

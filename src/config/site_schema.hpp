@@ -64,6 +64,10 @@ struct KeySpec {
   std::function<Value(const Config&)> get;
   // Writes the value (SI) into the struct; empty for keys the cross-checks apply (step.width_m).
   std::function<void(Config&, const Value&)> set;
+  // A key added after outputs were first hashed: at this value, the behaviour from before the key
+  // existed, it is left out of the configuration hash, so that finished runs and study cases of
+  // earlier versions keep their hash (and a study keeps them) when they did not use it.
+  std::optional<Value> hash_omitted_at;
 
   std::string table() const { return path.substr(0, path.rfind('.')); }
   std::string leaf() const { return path.substr(path.rfind('.') + 1); }

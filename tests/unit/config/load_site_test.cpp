@@ -332,6 +332,18 @@ TEST(ConfigHash, IsFnv1a64OfTheCanonicalDump) {
   EXPECT_EQ(dump.find(fs::path(RUNOUT_MATERIALS_DIR).string()), std::string::npos);  // no paths
 }
 
+TEST(ConfigHash, KeyAddedLaterIsLeftOutAtItsEarlierBehaviour) {
+  // base.layer_thickness_m came after the first studies were hashed; at 0 (layer_cells decide, as
+  // before the key existed) the dump must be the one those versions wrote, without the line, so
+  // that their finished cases keep their hash. Set to anything else, it is hashed like any key.
+  const SiteConfig site = load_site(minimal_site);
+  EXPECT_EQ(canonical_dump(site).find("base.layer_thickness_m"), std::string::npos);
+  EXPECT_EQ(load_site(minimal_site, {"base.layer_thickness_m=0"}).config_hash, site.config_hash);
+  const SiteConfig thick = load_site(minimal_site, {"base.model=weak_layer", "base.layer_thickness_m=0.01"});
+  EXPECT_NE(canonical_dump(thick).find("base.layer_thickness_m = 0.01\n"), std::string::npos);
+  EXPECT_NE(thick.config_hash, load_site(minimal_site, {"base.model=weak_layer"}).config_hash);
+}
+
 // ---- ConfigError ----
 
 TEST(ConfigErrorText, ReadsFileLineKeyMessage) {
