@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <numeric>
 
@@ -72,17 +73,27 @@ Fronts fronts(const core::Points& points, const DepositProfile& profile, double 
 
 double arrest_time(const std::vector<double>& times, const std::vector<double>& front, double advance,
                    double window) {
-  if (times.empty()) return std::numeric_limits<double>::quiet_NaN();
-  // Scan backwards with the farthest front reached from each sample on: the arrest is the first
-  // sample of the final run of samples from which the front never advances by `advance`.
-  double farthest_ahead = front.back();
-  std::size_t first_still = times.size();
-  for (std::size_t k = times.size(); k-- > 0;) {
-    farthest_ahead = std::max(farthest_ahead, front[k]);
-    if (farthest_ahead - front[k] >= advance) break;
+  const std::size_t n = times.size();
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  // Scan backwards: a sample is still when the front gets less than `advance` ahead of it within
+  // `window` after it (the farthest front over that window, kept in a deque of decreasing fronts
+  // as the window slides back). The arrest is the first sample of the final run of still samples:
+  // a front that still creeps counts as arrested once it creeps slower than advance / window.
+  std::deque<std::size_t> ahead;  // samples in (k, end of k's window], fronts decreasing
+  std::size_t first_still = n;
+  std::size_t window_end = n;  // one past the last sample inside the current window
+  for (std::size_t k = n; k-- > 0;) {
+    while (window_end > k + 1 && times[window_end - 1] - times[k] > window) {
+      if (!ahead.empty() && ahead.back() == window_end - 1) ahead.pop_back();
+      --window_end;
+    }
+    const double farthest = ahead.empty() ? front[k] : std::max(front[k], front[ahead.back()]);
+    if (farthest - front[k] >= advance) break;
     first_still = k;
+    while (!ahead.empty() && front[ahead.front()] <= front[k]) ahead.pop_front();
+    ahead.push_front(k);
   }
-  if (times.back() - times[first_still] < window) return std::numeric_limits<double>::quiet_NaN();
+  if (first_still == n || times.back() - times[first_still] < window) return std::numeric_limits<double>::quiet_NaN();
   return times[first_still];
 }
 

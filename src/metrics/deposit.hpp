@@ -28,8 +28,9 @@ struct Fronts {
 
 Fronts fronts(const core::Points& points, const DepositProfile& profile, double threshold_thickness);
 
-// The arrest time t_fin: the earliest sample time after which the front never advances by
-// `advance` or more; NaN unless the front has then stayed still for at least `window`.
+// The arrest time t_fin: the earliest sample time from which on the front advances by less than
+// `advance` within any `window` (it may still creep, slower than advance / window); NaN unless
+// the record runs on for at least `window` after it.
 double arrest_time(const std::vector<double>& times, const std::vector<double>& front, double advance,
                    double window);
 

@@ -97,10 +97,47 @@ def piecewise_three(ts, xs, t_end):
     return best
 
 
+ARREST_ADVANCE = 0.001  # metrics.arrest_advance, fraction of L_ini (the study keeps the default)
+ARREST_WINDOW = 0.05    # metrics.arrest_window_tc, multiple of t_c
+
+
+def arrest_time(times, front, advance, window):
+    """t_fin as ARCHITECTURE.md "Front and stop" defines it (and src/metrics/deposit.cpp computes
+    it since 2026-12-14): the first sample of the final run of samples from each of which the
+    front advances by less than `advance` within `window`; NaN unless still for a whole window.
+    Written again here, plainly, because cases finished by earlier revisions carry a t_fin by the
+    earlier rule (no advance by `advance` until the end of the run, which a creeping front never
+    meets): every case is measured alike from its timeseries.csv."""
+    first_still = len(times)
+    for k in range(len(times) - 1, -1, -1):
+        farthest, j = front[k], k
+        while j < len(times) and times[j] - times[k] <= window:
+            farthest, j = max(farthest, front[j]), j + 1
+        if farthest - front[k] >= advance:
+            break
+        first_still = k
+    if first_still == len(times) or times[-1] - times[first_still] < window:
+        return math.nan
+    return times[first_still]
+
+
 class Study:
     def __init__(self, folder):
         self.folder = folder
         self.cases = {row["case"]: row for row in read_csv(os.path.join(folder, "cases.csv"))}
+        self.t_fin_recomputed = []  # (case, t_fin in cases.csv, t_fin from the timeseries)
+        for name, row in self.cases.items():
+            ts = self.series(name, "timeseries.csv") if row["status"] == "finished" else None
+            if not ts:
+                continue
+            t_fin = arrest_time([float(r["time_s"]) for r in ts], [float(r["front_m"]) for r in ts],
+                                ARREST_ADVANCE * number(row["L_ini_m"]), ARREST_WINDOW * number(row["t_c_s"]))
+            recorded = number(row["t_fin_s"])
+            same = (not finite(t_fin) and not finite(recorded)) or (
+                finite(t_fin) and finite(recorded) and abs(t_fin - recorded) <= 1e-9 * max(1.0, t_fin))
+            if not same:
+                self.t_fin_recomputed.append((name, recorded, t_fin))
+            row["t_fin_s"] = str(t_fin) if finite(t_fin) else ""
 
     def get(self, case):
         row = self.cases.get(case)
@@ -481,6 +518,11 @@ def main():
     summary = ["## Checks (issue 6)", "", "| part | check | measured | tolerance | passes |", "|---|---|---|---|---|"]
     for part, what, measured, tolerance, ok in checks:
         summary.append(f"| {part} | {what} | {measured} | {tolerance} | {'-' if ok is None else ('yes' if ok else '**no**')} |")
+    if study.t_fin_recomputed:
+        summary += ["", f"t_fin of {len(study.t_fin_recomputed)} cases recomputed from their timeseries.csv by the "
+                    "rate rule (their runs recorded it by the earlier total-advance rule; see arrest_time above).",
+                    "", "| case | t_fin recorded (s) | t_fin now (s) |", "|---|---|---|"]
+        summary += [f"| {case} | {fmt(old, 3)} | {fmt(new, 3)} |" for case, old, new in sorted(study.t_fin_recomputed)]
     text = "\n".join(summary + [""] + out) + "\n"
     if table_rows:
         with open(os.path.join(report, "validation_table.csv"), "w", newline="") as f:
