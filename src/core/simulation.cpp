@@ -165,16 +165,20 @@ void Simulation::compute_grid_velocities(double dt, bool relaxing, double* out_o
 namespace {
 
 // Adds term(p) over all points in parallel, deterministically: partial sums over fixed blocks of
-// points (transfer.hpp, reduction_block), then the blocks in order. The blocks are handed out one
-// at a time (dynamic): the cost of a point varies (the Mohr-Coulomb return only where it yields,
-// which is where the column fails, on one side of it), and equal halves of the points in index
-// order are then unequal work. The sum does not depend on which thread adds which block.
+// points (transfer.hpp, reduction_block), then the blocks in order. The sum does not depend on
+// which thread adds which block. The blocks are split statically, each thread one contiguous share
+// of the points, the same shares as grid-to-points and the commit (and, near enough, the strip runs
+// of points-to-grid): a point's arrays then stay in one core's cache from phase to phase. Handing
+// the blocks out dynamically balances the Mohr-Coulomb returns better (they cluster where the
+// column fails), but spreads every array over both cores, and the next phases paid for it: on 2
+// threads grid-to-points then cost 1.5 x and the commit 1.3 x their 1-thread time in CPU samples
+// (perf, B-splines, docs/performance.md "Two threads").
 // term(p) returns K terms (std::array<double, K>), summed each on its own, so that one pass over
 // the points gives several sums; block_sum holds K partial sums a block.
 template <std::size_t K, class Term>
 std::array<double, K> deterministic_sums(std::size_t n, std::vector<double>& block_sum, Term&& term) {
   const auto n_blocks = static_cast<std::int64_t>((n + reduction_block - 1) / reduction_block);
-#pragma omp parallel for schedule(dynamic, 1) if (worth_parallel(n))
+#pragma omp parallel for schedule(static) if (worth_parallel(n))
   for (std::int64_t b = 0; b < n_blocks; ++b) {
     std::array<double, K> sum{};
     const std::size_t end = std::min(n, static_cast<std::size_t>(b + 1) * reduction_block);
