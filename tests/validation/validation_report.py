@@ -323,7 +323,8 @@ def convergence(study, out, checks):
     """Error against run time: the cell-size series, observed order, extrapolated values."""
     series = {}
     out.append("\n### Convergence in the cell size (error against run time)\n")
-    for group, title in [("convergence", "Coulomb base"), ("convergence_weak_layer", "C2009's weak layer")]:
+    for group, title in [("convergence", "Coulomb base"), ("convergence_weak_layer", "C2009's weak layer"),
+                         ("convergence_weak_layer_fixed", "C2009's weak layer, 12.5 mm thick at every h")]:
         for label in ["a3.2", "a10"]:
             rows = convergence_series(study, group, label)
             if not rows:
