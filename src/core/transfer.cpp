@@ -77,6 +77,7 @@ void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
   eps_p_next.assign(n_points, 0.0);
   opening_next.assign(n_points, 0.0);
   block_sum.assign(3 * ((n_points + reduction_block - 1) / reduction_block + 1), 0.0);
+  block_seconds.assign((n_points + reduction_block - 1) / reduction_block + 1, 0.0);
   bins.resize(n_points, grid);
 }
 

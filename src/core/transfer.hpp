@@ -86,6 +86,7 @@ struct Workspace {
   std::vector<double> cell_volume;         // F-bar: sum of point volumes in a cell of bins.cells
   std::vector<double> cell_volume_change;  // F-bar: sum of V_p det(dF_p) in a cell of bins.cells
   std::vector<double> block_sum;           // deterministic reductions: up to 3 partial sums a block
+  std::vector<double> block_seconds;       // the stress update's time per block, s (shares the threads' work)
   PointBins bins;
   void resize(std::size_t n_points, const GridGeometry& grid);
   void fit_cells();                        // the F-bar arrays to bins.cells
