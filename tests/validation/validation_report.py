@@ -295,8 +295,8 @@ def convergence_series(study, group, label):
 def richardson(hs, fs):
     """Observed order p and extrapolated value f* from the three finest sizes, f(h) = f* + C h^p
     solved exactly for unequal ratios (the sizes are rounded so that L_ini is a whole number of
-    cells) by bisection on p in [0.05, 8]. None when the differences change sign or do not
-    shrink: not in the asymptotic range."""
+    cells) by bisection on p in [0.05, 8]. None when the differences change sign, do not
+    shrink, or shrink at an order below 0.5: not in the asymptotic range."""
     if len(fs) < 3:
         return None, None
     (h1, h2, h3), (f1, f2, f3) = hs[-3:], fs[-3:]
@@ -315,6 +315,10 @@ def richardson(hs, fs):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if ratio(mid) < target else (lo, mid)
     p = 0.5 * (lo + hi)
+    if p < 0.5:
+        # Far below the scheme's order (1-2): the differences barely shrink, and extrapolating
+        # would multiply the last one by 1 / (2^p - 1), > 2.4; not in the asymptotic range.
+        return None, None
     c = d23 / (h2 ** p - h3 ** p)
     return p, f3 - c * h3 ** p
 
