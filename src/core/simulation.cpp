@@ -196,8 +196,8 @@ std::pair<std::int64_t, std::int64_t> block_share(std::int64_t n_blocks, std::in
 // points-to-grid), so that a point's arrays stay in one core's cache from phase to phase. Handing
 // the blocks out dynamically balances the Mohr-Coulomb returns (they cluster where the column
 // fails) but spreads every array over both cores, and the next phases paid for it: on 2 threads
-// grid-to-points then cost 1.5 x and the commit 1.3 x their 1-thread time in CPU samples (perf,
-// B-splines, docs/performance.md "Two threads"). With block_seconds, each block's time is
+// grid-to-points then cost 1.5-1.9 x and the commit 1.3-1.6 x their 1-thread work in CPU samples
+// (perf, B-splines; docs/performance.md "Two threads"). With block_seconds, each block's time is
 // recorded and the shares of the next call balance those times instead of the point counts.
 // term(p) returns K terms (std::array<double, K>), summed each on its own, so that one pass over
 // the points gives several sums; block_sum holds K partial sums a block.

@@ -76,10 +76,12 @@ double arrest_time(const std::vector<double>& times, const std::vector<double>& 
   const std::size_t n = times.size();
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
   // Scan backwards: a sample is still when the front gets less than `advance` ahead of it within
-  // `window` after it (the farthest front over that window, kept in a deque of decreasing fronts
-  // as the window slides back). The arrest is the first sample of the final run of still samples:
-  // a front that still creeps counts as arrested once it creeps slower than advance / window.
-  std::deque<std::size_t> ahead;  // samples in (k, end of k's window], fronts decreasing
+  // `window` after it. The farthest front over that window comes from a deque of the samples in
+  // it that no earlier sample of the window outruns: later samples towards the back, each with a
+  // larger front than those before it, the farthest at the back. The arrest is the first sample of
+  // the final run of still samples: a front that still creeps counts as arrested once it creeps
+  // slower than advance / window.
+  std::deque<std::size_t> ahead;  // samples in (k, end of k's window], fronts rising to the back
   std::size_t first_still = n;
   std::size_t window_end = n;  // one past the last sample inside the current window
   for (std::size_t k = n; k-- > 0;) {
