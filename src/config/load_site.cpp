@@ -751,8 +751,8 @@ constexpr double most_points = 1e6;
 // cannot overflow anything.
 void check_problem_size(const Document& document, const SiteConfig& site, const Entry* cell) {
   const double width = site.step.width();
-  const double cells_across = std::max(1.0, std::round(width / site.grid.cell_size));
-  const double h = width / cells_across;
+  const double cells_across = step_cells_across(site);
+  const double h = step_cell_size(site);
   const double base_length = site.step.domain_length > 0.0 ? site.step.domain_length : width + 2.0 * site.step.height;
   const double grid_cells = std::ceil(base_length / h) * (std::ceil(1.05 * site.step.height / h) + 2.0);
   const double per_cell = static_cast<double>(site.grid.points_per_cell) * site.grid.points_per_cell;
@@ -838,8 +838,7 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
   // The lowest points lie half a point spacing above the base (h as the scene rounds it, a whole
   // number of cells across the column): a thinner layer would hold none and weaken nothing.
   if (site.base.model == BaseModel::weak_layer && site.base.layer_thickness > 0.0) {
-    const double h = column_width / std::max(1.0, std::round(column_width / cell_size));
-    const double lowest_points = h / (2.0 * site.grid.points_per_cell);
+    const double lowest_points = step_cell_size(site) / (2.0 * site.grid.points_per_cell);
     if (site.base.layer_thickness < lowest_points) {
       const Entry* where = document.find("base.layer_thickness_m");
       throw ConfigError(where ? where->file : document.file, where ? where->line : 0, "base.layer_thickness_m",

@@ -3,6 +3,8 @@
 // radians). config knows nothing of the solver: these are plain values. docs/sites.md lists every
 // key with its default, range, unit and help text; the declarations in site_schema.cpp are the
 // single source of those facts.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
@@ -143,6 +145,14 @@ struct SiteConfig {
   std::vector<MaterialConfig> materials;  // every material the site references, [0] = step's
   std::vector<std::string> overrides;     // the "--set" strings applied, as given
 };
+
+// The step collapse's grid as the scene lays it out (ARCHITECTURE.md, "Base and walls"): the gate
+// and the back wall lie on grid lines, so the cell size is rounded to make the column a whole
+// number of cells wide. In doubles, so that the loader's checks of absurd values overflow nothing.
+inline double step_cells_across(const SiteConfig& site) {
+  return std::max(1.0, std::round(site.step.width() / site.grid.cell_size));
+}
+inline double step_cell_size(const SiteConfig& site) { return site.step.width() / step_cells_across(site); }
 
 // Reads SITE (a folder holding site.toml, or a .toml file) and the material files it names,
 // applies "--set key=value" overrides (dotted paths, e.g. "step.height_m=1.0" or

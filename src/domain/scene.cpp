@@ -41,10 +41,8 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   scene.length_initial = step.height / step.aspect_ratio;
   const double width = scene.length_initial;
 
-  // The gate and the back wall lie on grid lines: the cell size is rounded so that the column is a
-  // whole number of cells wide (ARCHITECTURE.md, "Base and walls").
-  const int cells_across = std::max(1, static_cast<int>(std::lround(width / site.grid.cell_size)));
-  const double h = width / cells_across;
+  // The gate and the back wall lie on grid lines (config::step_cell_size).
+  const double h = config::step_cell_size(site);
   const double domain_length = step.domain_length > 0.0 ? step.domain_length : width + 2.0 * step.height;
   if (domain_length < width + 2.0 * h) {
     throw config::ConfigError(site.file, 0, "step.domain_length_m",
