@@ -97,5 +97,27 @@ TEST(Kinematics, FbarTakesTheCellVolumeChangeAndKeepsTheIsochoricPart) {
   EXPECT_LE((fbar(f, f.determinant()) - f).cwiseAbs().maxCoeff(), 1e-15);
 }
 
+TEST(Kinematics, AnOpeningBeyondTheLimitIsTakenOutOfTheVolume) {
+  Mat2 f;
+  f << 3.0, 0.4, -0.2, 2.5;
+  const Mat2 before = f;
+  // Opened 1.5 (a volume e^1.5 = 4.5 times that parted from): e^-(1.5 - ln 2) of the volume goes,
+  // in plane and isotropically, so the shape F / sqrt(det F) stays. Rounding only: 1e-13.
+  double opening = 1.5;
+  limit_opening(f, opening);
+  EXPECT_EQ(opening, max_opening);
+  EXPECT_NEAR(f.determinant(), before.determinant() * 2.0 * std::exp(-1.5), 1e-13 * before.determinant());
+  EXPECT_LE((f / std::sqrt(f.determinant()) - before / std::sqrt(before.determinant())).cwiseAbs().maxCoeff(), 1e-13);
+  // The limit is twice the volume parted from; at or below it nothing changes, bit for bit.
+  EXPECT_NEAR(max_opening, std::log(2.0), 1e-15);
+  for (const double below : {0.0, 0.3, max_opening}) {
+    Mat2 g = before;
+    double o = below;
+    limit_opening(g, o);
+    EXPECT_EQ(o, below);
+    EXPECT_TRUE(g == before);
+  }
+}
+
 }  // namespace
 }  // namespace runout

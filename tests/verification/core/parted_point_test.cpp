@@ -1,0 +1,73 @@
+// A point whose grains have parted, alone in its stencil (docs/theory.md, "Opening and closing"):
+// the case that ended the finest weak-layer runs of the validation study (docs/robustness.md,
+// "Known failures"), where a point flung ahead of the front grew to 1e8 times its volume.
+//
+// One point of the step collapse's granular material (c = 1 Pa, phi = 30 deg, tension cut-off
+// t = 1 Pa) in a large grid, no gravity, no walls, moving at v with the affine velocity field
+// C = lambda I of a spreading front (APIC). Alone, it is the only mass of its nodes, so the nodal
+// field is its own affine field and grid-to-points hands C back: nothing but its stress changes C.
+// Pulled apart, it sits at the cut-off, sigma = t I in the plane, and opens. The nodal forces
+// f_i = -V sigma grad N_i then change C by dt/m sum_i f_i (x_i - x_p)^T D^-1 = -dt V t / (m D) I
+// (sum_i grad N_i (x_i - x_p)^T = I; D = h^2 / 4 for quadratic B-splines) and v not at all
+// (sum_i grad N_i = 0). So the pull on C scales with the point's volume V:
+// - held at twice its volume (max_opening = ln 2), V <= 2 V0, and lambda falls at most
+//   at 2 t / (rho D) = 0.5 /s^2, from 5 to no less than 4.5 /s over the 1 s here;
+// - without the limit (measured when it was written): V = V0 exp(2 lambda t) grew to 100 V0, and
+//   the pull, growing with it, turned the expansion round, to lambda = -2 /s at 1 s.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/kinematics.hpp"
+#include "core/simulation.hpp"
+#include "verification/core/lab_scene.hpp"
+
+namespace runout {
+namespace {
+
+TEST(PartedPoint, AlonePartedPointIsHeldAtTwiceItsVolume) {
+  const double h = 0.1, density = 1600.0, t = 1.0, lambda = 5.0;
+  const Vec2 v(0.3, 0.0);
+  domain::Material granular = testing::mohr_coulomb_material(density, 10.0e6, 0.3, 1.0, 30.0);
+  granular.model = make_mohr_coulomb(10.0e6, 0.3, 1.0, 30.0 * M_PI / 180.0, 0.0, t);
+  domain::Scene scene = testing::block_scene(granular, h, 16, 16, 0.0, 0.0, 0.0);
+  scene.zones.clear();
+  scene.walls.clear();
+  scene.gravity = Vec2::Zero();
+  scene.config.initial.method = config::InitialStress::k0;
+  scene.config.initial.relaxation_max_steps = 1;
+  scene.config.solver.threads = 1;
+  core::Simulation simulation(scene);
+  const double area = 0.25 * h * h;
+  simulation.mutable_points().add(Vec2(0.6, 0.8), area, density, 0, 0);
+  simulation.form_initial_state();
+  ASSERT_EQ(simulation.points().size(), 1u);
+
+  core::SimulationState state = simulation.state();
+  state.points.v = {v};
+  state.points.C = {lambda * Mat2::Identity()};
+  const double m = density * area, D = 0.25 * h * h;
+  state.kinetic_at_release = 0.5 * m * (v.squaredNorm() + D * state.points.C[0].squaredNorm());
+  simulation.restore(state);
+
+  double largest = 0.0;
+  while (simulation.time() < 1.0) {
+    simulation.step();
+    largest = std::max(largest, simulation.points().volume(0) / area);
+  }
+  const core::Points& point = simulation.points();
+  // Twice the volume, and the elastic volume change at the cut-off on top: t / K ~ 1e-7.
+  EXPECT_LE(largest, 2.0 * (1.0 + 1e-6));
+  EXPECT_EQ(point.opening[0], max_opening);
+  // The pull bound above (the stress sits at the cut-off, so its in-plane part is at most t I).
+  const double slowest = lambda - 2.0 * t / (density * D) * simulation.time();
+  EXPECT_GE(point.C[0](0, 0), slowest);
+  EXPECT_GE(point.C[0](1, 1), slowest);
+  EXPECT_LE(point.C[0](0, 0), lambda);
+  // An isotropic stress exerts no net force on a lone point: it moves at v. Rounding: 1e-12 m/s.
+  EXPECT_NEAR(point.v[0].x(), v.x(), 1e-12);
+  EXPECT_NEAR(point.v[0].y(), v.y(), 1e-12);
+}
+
+}  // namespace
+}  // namespace runout
