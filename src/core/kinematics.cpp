@@ -37,10 +37,10 @@ Mat2 fbar(const Mat2& dF, double cell_average_J) {
   return std::sqrt(cell_average_J / dF.determinant()) * dF;
 }
 
-void limit_opening(Mat2& F, double& opening) {
-  if (!(opening > max_opening)) return;
-  F *= std::exp(-0.5 * (opening - max_opening));
-  opening = max_opening;
+void limit_opening(Mat2& F, double& opening, double limit) {
+  if (!(opening > limit)) return;
+  F *= std::exp(-0.5 * (opening - limit));
+  opening = limit;
 }
 
 }  // namespace runout

@@ -5,8 +5,6 @@
 // takes it from there (eq. 8 on). Plane strain: 2x2 in-plane tensors, yy along for the ride.
 #include "material/tensor.hpp"
 
-#include <numbers>
-
 namespace runout {
 
 struct PolarDecomposition {
@@ -33,16 +31,10 @@ ObjectiveIncrement objective_increment(const Mat2& dF);
 // dimensions) dF_bar = (J_bar / det dF)^(1/2) dF, so that det dF_bar = J_bar.
 Mat2 fbar(const Mat2& dF, double cell_average_J);
 
-// The most a point's grains part (docs/theory.md, "Opening and closing"): an opening of ln 2, twice
-// the volume the point parted from. Beyond it the point stands for grains out of contact, flying
-// apart, which the continuum does not resolve; and a point alone in its stencil would go on
-// stretching at the rate of its own affine velocity field (APIC keeps it), its volume growing
-// without bound, and with it the force of the little stress it carries at the cut-off.
-inline constexpr double max_opening = std::numbers::ln2;
-
-// Holds a point at max_opening: the opening beyond it is taken out of F isotropically in the plane
-// (F times exp(-(o - max_opening) / 2), so det F times exp(-(o - max_opening))) and the opening set
-// to max_opening. At or below max_opening, F and the opening are left as they are.
-void limit_opening(Mat2& F, double& opening);
+// Holds a point's opening at `limit` (max_opening, docs/theory.md "Opening and closing"): the
+// opening beyond it is taken out of F isotropically in the plane (F times exp(-(o - limit) / 2), so
+// det F times exp(-(o - limit))) and the opening set to the limit. At or below the limit, F and the
+// opening are left as they are.
+void limit_opening(Mat2& F, double& opening, double limit);
 
 }  // namespace runout

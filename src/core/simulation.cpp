@@ -335,7 +335,7 @@ void Simulation::commit_new_state(double dt) {
 #pragma omp parallel for schedule(static) if (worth_parallel(points_.size()))
   for (std::int64_t p = 0; p < n; ++p) {
     points_.F[p] = deformation_increment(p, dt) * points_.F[p];
-    limit_opening(points_.F[p], work_.opening_next[p]);
+    limit_opening(points_.F[p], work_.opening_next[p], max_opening);
     points_.x[p] = next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt);
   }
   std::swap(points_.v, work_.v_next);

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <numbers>
 #include <variant>
 
 namespace runout {
@@ -32,6 +33,14 @@ UpdateWithTangent update_with_tangent(const ConstitutiveModel& model, const Mate
 // only once it is closed. Without this the parted volume stays as a permanent plastic dilation,
 // and material that came apart in the collapse lands at its expanded volume (the column of
 // a = 20 gained 22 % of its volume). Dilation in shear (psi > 0) is not an opening.
+//
+// A point opened to max_opening, twice the volume it parted from, is separated from the mass: its
+// grains are out of contact and flying apart, which a continuum point does not resolve. It
+// carries no stress (ARCHITECTURE.md: "points that have separated from the mass carry zero
+// stress") until a compression closes some of its opening, and the core holds its volume there
+// (limit_opening in core/kinematics.hpp): the opening beyond is taken out of its deformation.
+inline constexpr double max_opening = std::numbers::ln2;
+
 struct OpeningUpdate {
   MaterialState state;
   double opening = 0.0;

@@ -101,19 +101,19 @@ TEST(Kinematics, AnOpeningBeyondTheLimitIsTakenOutOfTheVolume) {
   Mat2 f;
   f << 3.0, 0.4, -0.2, 2.5;
   const Mat2 before = f;
-  // Opened 1.5 (a volume e^1.5 = 4.5 times that parted from): e^-(1.5 - ln 2) of the volume goes,
+  // Opened 1.5 (a volume e^1.5 = 4.5 times that parted from), held at ln 2: e^-(1.5 - ln 2) goes,
   // in plane and isotropically, so the shape F / sqrt(det F) stays. Rounding only: 1e-13.
+  const double limit = std::log(2.0);
   double opening = 1.5;
-  limit_opening(f, opening);
-  EXPECT_EQ(opening, max_opening);
+  limit_opening(f, opening, limit);
+  EXPECT_EQ(opening, limit);
   EXPECT_NEAR(f.determinant(), before.determinant() * 2.0 * std::exp(-1.5), 1e-13 * before.determinant());
   EXPECT_LE((f / std::sqrt(f.determinant()) - before / std::sqrt(before.determinant())).cwiseAbs().maxCoeff(), 1e-13);
-  // The limit is twice the volume parted from; at or below it nothing changes, bit for bit.
-  EXPECT_NEAR(max_opening, std::log(2.0), 1e-15);
-  for (const double below : {0.0, 0.3, max_opening}) {
+  // At or below the limit nothing changes, bit for bit.
+  for (const double below : {0.0, 0.3, limit}) {
     Mat2 g = before;
     double o = below;
-    limit_opening(g, o);
+    limit_opening(g, o, limit);
     EXPECT_EQ(o, below);
     EXPECT_TRUE(g == before);
   }

@@ -104,5 +104,36 @@ TEST(Opening, AnElasticMaterialNeverOpens) {
   EXPECT_EQ(tension_limit(elastic, 0.0), std::numeric_limits<double>::infinity());
 }
 
+TEST(Opening, APointOpenedToTheLimitIsSeparatedAndCarriesNoStress) {
+  // A cohesive material (c = 20 kPa, t = 5 kPa) holding stress, opened to max_opening (twice the
+  // volume it parted from): separated. A shear then loads nothing, a stretch only opens it further,
+  // and a compression first closes it, from zero stress.
+  const double t = 5e3;
+  const ConstitutiveModel rock = make_mohr_coulomb(E, nu, 20e3, 30.0 * degree, 0.0, t);
+  const MaterialState held{Sym3{t, -1e4, 0.0, -5e3}, 0.02};
+  const Sym3 shear{1e-3, -1e-3, 2e-3, 0.0};
+  const OpeningUpdate sheared = update_with_opening(rock, held, max_opening, shear);
+  EXPECT_EQ(sheared.state.sigma.xx, 0.0);
+  EXPECT_EQ(sheared.state.sigma.zz, 0.0);
+  EXPECT_EQ(sheared.state.sigma.xz, 0.0);
+  EXPECT_EQ(sheared.state.sigma.yy, 0.0);
+  EXPECT_EQ(sheared.state.eps_p, held.eps_p);
+  EXPECT_EQ(sheared.opening, max_opening);
+  const OpeningUpdate stretched = update_with_opening(rock, sheared.state, max_opening, isotropic_in_plane(1e-3));
+  EXPECT_EQ(stretched.state.sigma.xx, 0.0);
+  EXPECT_NEAR(stretched.opening, max_opening + 2e-3, strain_tolerance);
+  // Compressed by -1e-3 a side: 2e-3 of the opening closes, at zero stress (the state it starts
+  // from), and the point is no longer separated.
+  const OpeningUpdate closing = update_with_opening(rock, sheared.state, max_opening, isotropic_in_plane(-1e-3));
+  EXPECT_NEAR(closing.opening, max_opening - 2e-3, strain_tolerance);
+  EXPECT_NEAR(closing.state.sigma.xx, 0.0, stress_tolerance);
+  EXPECT_NEAR(closing.state.sigma.yy, 0.0, stress_tolerance);
+  // Just below the limit, the same shear loads the grains: the contrast the rule makes. Elastic
+  // trial 2 G (1e-3, -1e-3, 2e-3) on top of the held stress; the state it reaches is on or inside
+  // the cone, and its shear is nonzero either way.
+  const OpeningUpdate below = update_with_opening(rock, held, max_opening - 1e-3, shear);
+  EXPECT_GT(std::abs(below.state.sigma.xz), 1e3);
+}
+
 }  // namespace
 }  // namespace runout

@@ -1,25 +1,28 @@
 // A point whose grains have parted, alone in its stencil (docs/theory.md, "Opening and closing"):
 // the case that ended the finest weak-layer runs of the validation study (docs/robustness.md,
-// "Known failures"), where a point flung ahead of the front grew to 1e8 times its volume.
+// "Stability suite"), where a point flung ahead of the front grew to 1e8 times its volume.
 //
-// One point of the step collapse's granular material (c = 1 Pa, phi = 30 deg, tension cut-off
-// t = 1 Pa) in a large grid, no gravity, no walls, moving at v with the affine velocity field
-// C = lambda I of a spreading front (APIC). Alone, it is the only mass of its nodes, so the nodal
-// field is its own affine field and grid-to-points hands C back: nothing but its stress changes C.
-// Pulled apart, it sits at the cut-off, sigma = t I in the plane, and opens. The nodal forces
-// f_i = -V sigma grad N_i then change C by dt/m sum_i f_i (x_i - x_p)^T D^-1 = -dt V t / (m D) I
-// (sum_i grad N_i (x_i - x_p)^T = I; D = h^2 / 4 for quadratic B-splines) and v not at all
-// (sum_i grad N_i = 0). So the pull on C scales with the point's volume V:
-// - held at twice its volume (max_opening = ln 2), V <= 2 V0, and lambda falls at most
-//   at 2 t / (rho D) = 0.5 /s^2, from 5 to no less than 4.5 /s over the 1 s here;
-// - without the limit (measured when it was written): V = V0 exp(2 lambda t) grew to 100 V0, and
-//   the pull, growing with it, turned the expansion round, to lambda = -2 /s at 1 s.
+// One point of a granular material (c = 1 Pa, phi = 30 deg as in the step collapse, and a tension
+// cut-off t = 1 Pa so that the cut-off pulls) in a large grid, no gravity, no walls, moving at v
+// with the affine velocity field C = lambda I of a spreading front (APIC). Alone, it is the only
+// mass of its nodes, so the nodal field is its own affine field and grid-to-points hands C back:
+// nothing but its stress changes C. Pulled apart, it sits at the cut-off, sigma = t I in the plane,
+// and opens. The nodal forces f_i = -V sigma grad N_i then change C by
+// dt/m sum_i f_i (x_i - x_p)^T D^-1 = -dt V t / (m D) I (sum_i grad N_i (x_i - x_p)^T = I; D = h^2 / 4
+// for quadratic B-splines) and v not at all (sum_i grad N_i = 0). So the pull on C scales with the
+// point's volume V. With the rules of docs/theory.md ("Opening and closing"):
+// - it opens until V = 2 V0 (max_opening = ln 2, reached at t = ln 2 / (2 lambda) = 0.07 s),
+//   pulled at no more than 2 t / (rho D) = 0.5 /s^2 till then, so lambda stays above 4.96 /s;
+// - then it is separated: no stress from its next update on, so no force, and C and v stay as
+//   they are; its volume is held at 2 V0.
+// Without these rules (measured when this was written), V = V0 exp(2 lambda t) grew to 100 V0,
+// and the pull, growing with it, turned the expansion round, to lambda = -2 /s at 1 s.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/kinematics.hpp"
 #include "core/simulation.hpp"
+#include "material/material.hpp"
 #include "verification/core/lab_scene.hpp"
 
 namespace runout {
@@ -50,21 +53,31 @@ TEST(PartedPoint, AlonePartedPointIsHeldAtTwiceItsVolume) {
   state.kinetic_at_release = 0.5 * m * (v.squaredNorm() + D * state.points.C[0].squaredNorm());
   simulation.restore(state);
 
-  double largest = 0.0;
+  double largest = 0.0, separated_at = -1.0;
+  Mat2 C_separated = Mat2::Zero();
   while (simulation.time() < 1.0) {
     simulation.step();
-    largest = std::max(largest, simulation.points().volume(0) / area);
+    const core::Points& point = simulation.points();
+    largest = std::max(largest, point.volume(0) / area);
+    if (separated_at < 0.0 && point.opening[0] == max_opening) separated_at = simulation.time();
+    // The step after: the last force of its cut-off stress acted in this one.
+    if (separated_at > 0.0 && C_separated.isZero() && point.sigma[0].xx == 0.0) C_separated = point.C[0];
   }
   const core::Points& point = simulation.points();
   // Twice the volume, and the elastic volume change at the cut-off on top: t / K ~ 1e-7.
   EXPECT_LE(largest, 2.0 * (1.0 + 1e-6));
   EXPECT_EQ(point.opening[0], max_opening);
-  // The pull bound above (the stress sits at the cut-off, so its in-plane part is at most t I).
-  const double slowest = lambda - 2.0 * t / (density * D) * simulation.time();
-  EXPECT_GE(point.C[0](0, 0), slowest);
-  EXPECT_GE(point.C[0](1, 1), slowest);
-  EXPECT_LE(point.C[0](0, 0), lambda);
-  // An isotropic stress exerts no net force on a lone point: it moves at v. Rounding: 1e-12 m/s.
+  // Separated at t = ln 2 / (2 lambda) = 0.069 s; a step of ~3e-4 s and the first-order strain
+  // sum (tr(DU - I) against ln det DF) move it by less than 0.005 s.
+  EXPECT_NEAR(separated_at, std::log(2.0) / (2.0 * lambda), 0.005);
+  EXPECT_GE(C_separated(0, 0), lambda - 2.0 * t / (density * D) * separated_at);
+  EXPECT_LE(C_separated(0, 0), lambda);
+  // From then on no stress and no force: C and v as they were, to rounding: each of the ~3000
+  // steps rounds C (|C| = 5 /s) by a few ulps, 1e-14 at most, 3e-11 in all; 1e-10 (the cut-off's
+  // pull would have moved C by 0.4 /s).
+  EXPECT_EQ(point.sigma[0].xx, 0.0);
+  EXPECT_EQ(point.sigma[0].xz, 0.0);
+  EXPECT_LE((point.C[0] - C_separated).cwiseAbs().maxCoeff(), 1e-10);
   EXPECT_NEAR(point.v[0].x(), v.x(), 1e-12);
   EXPECT_NEAR(point.v[0].y(), v.y(), 1e-12);
 }
