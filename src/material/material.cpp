@@ -47,9 +47,9 @@ OpeningUpdate update_with_opening(const ConstitutiveModel& model, const Material
   // Compression closes the opening first: that much of the increment's (in-plane, isotropic)
   // volumetric part loads no contact.
   const double volumetric = d_eps.trace();
+  // Separated, and not compressed: no contact, no stress; the volumetric strain opens.
+  if (opening >= max_opening && volumetric >= 0.0) return {{Sym3{}, state.eps_p}, opening + volumetric};
   const double closed = volumetric < 0.0 ? std::min(opening, -volumetric) : 0.0;
-  // Separated, and not compressed: no contact, no stress; any volumetric strain opens.
-  if (closed == 0.0 && opening >= max_opening) return {{Sym3{}, state.eps_p}, opening + std::max(0.0, volumetric)};
   Sym3 loading = d_eps;
   loading.xx += 0.5 * closed;
   loading.zz += 0.5 * closed;
