@@ -47,12 +47,8 @@ add_library(runout_gmsh INTERFACE)
 target_link_libraries(runout_gmsh INTERFACE ${GMSH_LIBRARY})
 target_include_directories(runout_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 
-# Provenance: every output names the revision that made it.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE RUNOUT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT RUNOUT_GIT_REVISION)
-  set(RUNOUT_GIT_REVISION "unknown")
-endif()
+# Provenance: every output names the revision that made it (src/app/revision.cmake, at build time).
+find_package(Git QUIET)
 
 add_subdirectory(src)
 if(RUNOUT_BUILD_TESTS)

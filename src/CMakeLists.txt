@@ -24,11 +24,18 @@ runout_module(io PUBLIC runout_metrics runout_core
                       VTK::RenderingFreeType HDF5::HDF5 nlohmann_json::nlohmann_json)
 target_link_libraries(runout_io PRIVATE MPI::MPI_C)  # hdf5.h of the OpenMPI build includes mpi.h
 target_compile_definitions(runout_config PUBLIC
-  RUNOUT_VERSION="${PROJECT_VERSION}" RUNOUT_GIT_REVISION="${RUNOUT_GIT_REVISION}"
+  RUNOUT_VERSION="${PROJECT_VERSION}"
   RUNOUT_MATERIALS_DIR="${PROJECT_SOURCE_DIR}/materials")
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-add_executable(runout ${app_sources})
+set(revision_source ${CMAKE_CURRENT_BINARY_DIR}/generated/revision.cpp)
+add_custom_target(runout_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+          -DOUT=${revision_source} -P ${CMAKE_CURRENT_SOURCE_DIR}/app/revision.cmake
+  BYPRODUCTS ${revision_source} VERBATIM)
+add_executable(runout ${app_sources} ${revision_source})
+add_dependencies(runout runout_revision)
+target_include_directories(runout PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(runout PRIVATE ${RUNOUT_COMMON_WARNINGS})
 target_link_libraries(runout PRIVATE runout_io runout_metrics runout_core runout_porepressure
                       CLI11::CLI11 nlohmann_json::nlohmann_json MPI::MPI_C)  # MPI: `runout study` over ranks

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/revision.hpp"
 #include "config/site_config.hpp"
 #include "core/simulation.hpp"
 #include "geometry/polygon.hpp"
@@ -34,7 +35,7 @@ int guarded(const std::function<int()>& command) {
   }
 }
 
-std::string version_text() { return std::string(RUNOUT_VERSION) + " (" + RUNOUT_GIT_REVISION + ")"; }
+std::string version_text() { return std::string(RUNOUT_VERSION) + " (" + git_revision() + ")"; }
 
 std::string join_arguments(int argc, char** argv) {
   std::string line;

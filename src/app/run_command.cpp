@@ -18,6 +18,7 @@
 
 #include "app/commands.hpp"
 #include "app/errors.hpp"
+#include "app/revision.hpp"
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
 #include "io/checkpoint.hpp"
@@ -257,7 +258,7 @@ int run(const RunOptions& options) {
     prepare_output_folder(folder, options.overwrite);
   }
 
-  const io::RunProvenance provenance{RUNOUT_VERSION,      RUNOUT_GIT_REVISION,  site.config_hash,
+  const io::RunProvenance provenance{RUNOUT_VERSION,      git_revision(),       site.config_hash,
                                      utc_now(),           site.file.string(),   options.command_line,
                                      resuming ? checkpoint_text(*resumed) : ""};
   io::RunOutputs outputs(folder, provenance);
@@ -303,7 +304,7 @@ int run(const RunOptions& options) {
     recorder.restore(resumed->samples, resumed->initial_mass, resumed->initial_volume);
     outputs.resume(resumed->outputs, recorder);
     outputs.log("resumed from " + provenance.resumed_from);
-    if (resumed->provenance.version != RUNOUT_VERSION || resumed->provenance.git_revision != RUNOUT_GIT_REVISION) {
+    if (resumed->provenance.version != RUNOUT_VERSION || resumed->provenance.git_revision != git_revision()) {
       const std::string warning = "the checkpoint was written by runout " + resumed->provenance.version + " (" +
                                   resumed->provenance.git_revision + "): the run continues, but not necessarily "
                                   "as that version would have continued it";

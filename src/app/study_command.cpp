@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/revision.hpp"
 #include "app/errors.hpp"
 #include "config/site_config.hpp"
 #include "config/study_file.hpp"
@@ -107,7 +108,7 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash) {
       // A failed case is kept only while the same runout would fail it again.
       const bool failed = stop_reason.rfind("simulation failed", 0) == 0;
       if (provenance.at("config_hash") == config_hash && stop_reason != "interrupted" &&
-          (!failed || provenance.at("git_revision") == RUNOUT_GIT_REVISION)) {
+          (!failed || provenance.at("git_revision") == git_revision())) {
         return CaseState::done;
       }
     } catch (const std::exception&) {

@@ -2,6 +2,7 @@
 // `runout check` on a good site, which must say what will run and what is left out and why.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "unit/app/runout_process.hpp"
@@ -10,6 +11,7 @@ namespace runout::app {
 namespace {
 
 using testing::ProcessResult;
+using testing::run_program;
 using testing::run_runout;
 using testing::ScratchFolder;
 using testing::snapshot;
@@ -22,6 +24,22 @@ TEST(CommandLine, VersionPrintsTheProjectVersion) {
   // project(runout VERSION 0.1.0) in CMakeLists.txt; the revision follows in parentheses.
   EXPECT_EQ(result.out.rfind("0.", 0), 0u) << result.out;
   EXPECT_NE(result.out.find(" ("), std::string::npos) << result.out;
+}
+
+// The revision in parentheses is the commit the binary was built from, read by git itself from the
+// source tree (written at build time, src/app/revision.cmake, so a commit after configuring shows).
+TEST(CommandLine, VersionNamesTheCommitTheBinaryWasBuiltFrom) {
+  const std::filesystem::path git = "/usr/bin/git";
+  ScratchFolder scratch("version_revision");
+  if (!std::filesystem::exists(git)) GTEST_SKIP() << "no git to read the source tree's commit";
+  const ProcessResult head = run_program(git, {"-C", RUNOUT_SOURCE_DIR, "rev-parse", "--short=12", "HEAD"},
+                                         scratch.path());
+  if (head.exit_status != 0) GTEST_SKIP() << "the source tree is not a git tree: " << head.err;
+  const ProcessResult result = run_runout({"--version"}, scratch.path());
+  EXPECT_EQ(result.exit_status, 0);
+  const std::string commit = head.out.substr(0, head.out.find('\n'));
+  ASSERT_EQ(commit.size(), 12u) << head.out;
+  EXPECT_NE(result.out.find(" (" + commit), std::string::npos) << result.out << " is not built from " << commit;
 }
 
 TEST(CommandLine, HelpListsTheSubcommands) {
