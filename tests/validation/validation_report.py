@@ -363,16 +363,22 @@ def convergence(study, out, checks):
                        f"extrapolated dL {fmt(ext, 4) if ext is not None else '- (finest used)'} m; observed order of H_fin "
                        f"{fmt(quantities['H_fin_m'][1]) if quantities['H_fin_m'][1] else 'not defined'}, extrapolated "
                        f"{fmt(quantities['H_fin_m'][2], 4) if quantities['H_fin_m'][2] is not None else '-'} m\n")
-            out.append("| h (m) | points | dL (m) | error of dL | H_fin (m) | volume change | steps | CPU time (s) | wall time (s) |")
-            out.append("|---|---|---|---|---|---|---|---|---|")
-            for r, f in zip(rows, fs):
+            # The 99 %-mass front (ARCHITECTURE.md "Front and stop"), beside the thickness-rule front: how
+            # much of dL's change with h is the thin tip's, and how much the bulk's. Reported, not checked.
+            bulk = [number(r.get("front_mass99_m")) - number(r["L_ini_m"]) for r in rows]
+            out.append("| h (m) | points | dL (m) | error of dL | 99 %-mass front - L_ini (m) | H_fin (m) | volume change | steps | CPU time (s) | wall time (s) |")
+            out.append("|---|---|---|---|---|---|---|---|---|---|")
+            for r, f, b in zip(rows, fs, bulk):
                 out.append(f"| {fmt(number(r['cell_size_m']), 4)} | {r['n_points']} | {fmt(f, 4)} | {pct(rel(f, reference))} | "
-                           f"{fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | {r['n_steps']} | "
-                           f"{fmt(number(r['cpu_time_s']))} | {fmt(number(r['wall_time_s']))} |")
+                           f"{fmt(b, 4)} | {fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | "
+                           f"{r['n_steps']} | {fmt(number(r['cpu_time_s']))} | {fmt(number(r['wall_time_s']))} |")
             if len(fs) >= 2:
                 change = abs(fs[-1] - fs[-2]) / abs(fs[-1])
                 checks.append((title, f"dL change between the two finest sizes, a = {label[1:]} (h = {fmt(hs[-2])}, {fmt(hs[-1])} m)",
                                pct(change), "< 3 %", change < 0.03 and len(fs) >= 4))
+                bulk_change = rel(bulk[-1], bulk[-2])
+                checks.append((title, f"99 %-mass front - L_ini, change between the two finest sizes, a = {label[1:]}",
+                               pct(bulk_change), "(reported)", None))
     return series
 
 
