@@ -356,16 +356,21 @@ def convergence(study, out, checks):
                 fs = [number(r[key]) for r in rows]
                 p, extrapolated = richardson(hs, fs)
                 quantities[key] = (fs, p, extrapolated)
-            fs, p, ext = quantities["delta_L_m"]
-            reference = ext if ext is not None else fs[-1]
-            series[(group, label)] = (rows, hs, fs, reference, ext is not None)
-            out.append(f"\n{title}, a = {label[1:]}: observed order of dL {fmt(p) if p else 'not defined (not in the asymptotic range)'}, "
-                       f"extrapolated dL {fmt(ext, 4) if ext is not None else '- (finest used)'} m; observed order of H_fin "
-                       f"{fmt(quantities['H_fin_m'][1]) if quantities['H_fin_m'][1] else 'not defined'}, extrapolated "
-                       f"{fmt(quantities['H_fin_m'][2], 4) if quantities['H_fin_m'][2] is not None else '-'} m\n")
             # The 99 %-mass front (ARCHITECTURE.md "Front and stop"), beside the thickness-rule front: how
             # much of dL's change with h is the thin tip's, and how much the bulk's. Reported, not checked.
             bulk = [number(r.get("front_mass99_m")) - number(r["L_ini_m"]) for r in rows]
+            quantities["bulk"] = (bulk, *richardson(hs, bulk))
+            fs, p, ext = quantities["delta_L_m"]
+            reference = ext if ext is not None else fs[-1]
+            series[(group, label)] = (rows, hs, fs, reference, ext is not None)
+
+            def order_text(key, name):
+                _, order, extrapolated = quantities[key]
+                return (f"observed order of {name} {fmt(order) if order else 'not defined (not in the asymptotic range)'}, "
+                        f"extrapolated {fmt(extrapolated, 4) if extrapolated is not None else '-'} m")
+
+            out.append(f"\n{title}, a = {label[1:]}: {order_text('delta_L_m', 'dL')}; {order_text('H_fin_m', 'H_fin')}; "
+                       f"{order_text('bulk', 'the 99 %-mass front - L_ini')}\n")
             out.append("| h (m) | points | dL (m) | error of dL | 99 %-mass front - L_ini (m) | H_fin (m) | volume change | steps | CPU time (s) | wall time (s) |")
             out.append("|---|---|---|---|---|---|---|---|---|---|")
             for r, f, b in zip(rows, fs, bulk):
