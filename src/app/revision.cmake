@@ -4,9 +4,16 @@
 # OUT is replaced only when the revision changes, so an unchanged tree recompiles nothing.
 set(revision "unknown")
 if(GIT_EXECUTABLE)
+  # Only runout's own tree counts: sources unpacked inside some other repository are "unknown".
+  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --show-toplevel WORKING_DIRECTORY "${SOURCE_DIR}"
+                  OUTPUT_VARIABLE top OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short=12 HEAD WORKING_DIRECTORY "${SOURCE_DIR}"
                   OUTPUT_VARIABLE head OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status ERROR_QUIET)
-  if(status EQUAL 0 AND head)
+  file(REAL_PATH "${SOURCE_DIR}" source_real)
+  if(top)
+    file(REAL_PATH "${top}" top)
+  endif()
+  if(status EQUAL 0 AND head AND top STREQUAL source_real)
     set(revision "${head}")
     execute_process(COMMAND "${GIT_EXECUTABLE}" status --porcelain --untracked-files=no
                     WORKING_DIRECTORY "${SOURCE_DIR}" OUTPUT_VARIABLE changes ERROR_QUIET)
