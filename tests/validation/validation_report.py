@@ -381,7 +381,7 @@ def convergence(study, out, checks):
                 change = abs(fs[-1] - fs[-2]) / abs(fs[-1])
                 checks.append((title, f"dL change between the two finest sizes, a = {label[1:]} (h = {fmt(hs[-2])}, {fmt(hs[-1])} m)",
                                pct(change), "< 3 %", change < 0.03 and len(fs) >= 4))
-                bulk_change = rel(bulk[-1], bulk[-2])
+                bulk_change = abs(bulk[-1] - bulk[-2]) / abs(bulk[-1])  # as dL's, against the finer size
                 checks.append((title, f"99 %-mass front - L_ini, change between the two finest sizes, a = {label[1:]}",
                                pct(bulk_change), "(reported)", None))
     return series
