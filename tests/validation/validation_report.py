@@ -509,20 +509,26 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
     ax.set_title("a = 3.2")
     save(fig, "static_flowing_areas.png")
     # Error against run time.
+    def run_time(r):
+        """The CPU time the study measured; for a case it did not time (run by `runout run` into its
+        folder), wall time x threads, the CPU time it could have used at most."""
+        cpu = number(r["cpu_time_s"])
+        return cpu if finite(cpu) else number(r["wall_time_s"]) * number(r.get("performance.threads") or "1")
+
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     for (group, label), (rows, hs, fs, reference, extrapolated) in series.items():
         errors = [abs(rel(f, reference)) for f in fs]
-        cpu = [number(r["cpu_time_s"]) for r in rows]
+        cpu = [run_time(r) for r in rows]
         pts = [(c, e) for c, e in zip(cpu, errors) if e > 0 and finite(c)]
         if pts:
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"{group}, a = {label[1:]}" + ("" if extrapolated else " (vs finest)"))
     for label, rows in curves.items():
-        pts = [(number(r["cpu_time_s"]), abs(rel(number(r["delta_L_m"]), option_reference))) for r in rows]
+        pts = [(run_time(r), abs(rel(number(r["delta_L_m"]), option_reference))) for r in rows]
         pts = [p for p in pts if finite(p[0]) and finite(p[1]) and p[1] > 0]
         if pts:
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "x:", label=f"option {label}, a = 3.2")
     ax.set_xscale("log"); ax.set_yscale("log")
-    ax.set_xlabel("CPU time of the run (s, one thread)"); ax.set_ylabel("|delta_L - extrapolated| / extrapolated")
+    ax.set_xlabel("CPU time of the run (s; wall x threads where the study did not time it)"); ax.set_ylabel("|delta_L - extrapolated| / extrapolated")
     ax.legend(fontsize=7); ax.grid(True, which="both", alpha=0.3)
     save(fig, "error_vs_run_time.png")
     return written
