@@ -340,6 +340,11 @@ def richardson(hs, fs):
     return p, f3 - c * h3 ** p
 
 
+def finest_change(values):
+    """|change| between the two finest sizes, against the finer (the convergence check's measure)."""
+    return abs(values[-1] - values[-2]) / abs(values[-1])
+
+
 def convergence(study, out, checks):
     """Error against run time: the cell-size series, observed order, extrapolated values."""
     series = {}
@@ -378,10 +383,10 @@ def convergence(study, out, checks):
                            f"{fmt(b, 4)} | {fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | "
                            f"{r['n_steps']} | {fmt(number(r['cpu_time_s']))} | {fmt(number(r['wall_time_s']))} |")
             if len(fs) >= 2:
-                change = abs(fs[-1] - fs[-2]) / abs(fs[-1])
+                change = finest_change(fs)
                 checks.append((title, f"dL change between the two finest sizes, a = {label[1:]} (h = {fmt(hs[-2])}, {fmt(hs[-1])} m)",
                                pct(change), "< 3 %", change < 0.03 and len(fs) >= 4))
-                bulk_change = abs(bulk[-1] - bulk[-2]) / abs(bulk[-1])  # as dL's, against the finer size
+                bulk_change = finest_change(bulk)
                 checks.append((title, f"99 %-mass front - L_ini, change between the two finest sizes, a = {label[1:]}",
                                pct(bulk_change), "(reported)", None))
     return series
