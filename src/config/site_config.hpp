@@ -97,6 +97,7 @@ struct GridConfig {
 struct SolverConfig {
   TransferScheme scheme = TransferScheme::usl;
   VelocityTransfer transfer = VelocityTransfer::apic;
+  double flip_fraction = 0.0;       // share of FLIP in the grid-to-point velocity update (0 = none)
   double cfl = 0.3;
   double end_time = 2.0;            // s
   bool fbar = true;

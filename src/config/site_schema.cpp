@@ -228,6 +228,13 @@ std::vector<SiteKey> make_site_keys() {
   keys.push_back(choice<S, VelocityTransfer>("solver.velocity_transfer", {"apic", "pic"},
                                              [](auto& s) -> auto& { return s.solver.transfer; },
                                              "Grid-to-point velocity transfer: affine PIC or plain PIC."));
+  keys.push_back(added_later(
+      real<S>("solver.flip_fraction", dimensionless, closed(0, 1),
+              [](auto& s) -> auto& { return s.solver.flip_fraction; },
+              "Share f of FLIP in the grid-to-point velocity update after release: v_p = sum w v_i(new) + f (v_p - "
+              "sum w v_i(old)) (with APIC: Fei et al. 2021). 0 = the transfer alone; towards 1 less dissipative, "
+              "noisier, and no longer energy-stable with APIC (docs/theory.md)."),
+      0.0));
   keys.push_back(real<S>("solver.cfl", dimensionless, open_closed(0, 1),
                          [](auto& s) -> auto& { return s.solver.cfl; },
                          "Courant number of the automatic time step (p-wave speed plus point speed)."));

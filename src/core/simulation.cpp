@@ -65,6 +65,7 @@ Simulation::Simulation(const domain::Scene& scene)
       gravity_(scene.gravity) {
   const auto& solver = scene.config.solver;
   apic_ = solver.transfer == config::VelocityTransfer::apic;
+  flip_ = solver.flip_fraction;
   usl_ = solver.scheme == config::TransferScheme::usl;
   fbar_ = solver.fbar;
   cfl_ = solver.cfl;
@@ -309,7 +310,8 @@ void Simulation::check_new_state(double dt, const StepSums& sums) const {
   // value at release plus the work of the moving walls. Gravity is in the potential.
   // The kinetic energy the walls and the transfers remove is left out: a wall is an external body
   // that takes energy (never gives it, unless it moves), and each transfer's loss is a weighted
-  // variance, never negative (docs/theory.md, "Guards", "Energies").
+  // variance, never negative (docs/theory.md, "Guards", "Energies"). With a FLIP fraction the
+  // grid-to-point transfer can give kinetic energy back, which then counts here as created.
   double wall_work = 0.0;
   for (const auto& wall : boundaries_.walls()) wall_work += wall.work;
   const double material_energy = sums.kinetic + sums.potential + internal_work_ + sums.internal_work;
@@ -425,7 +427,9 @@ void Simulation::update_grid(double dt, bool relaxing, double* out_of_balance) {
 
 TransferResult Simulation::transfer_to_points(bool relaxing) {
   const bool usl = usl_ || relaxing;
-  const TransferResult transfer = kernels_.grid_to_points(grid_, apic_, usl, points_, work_);
+  // The relaxation before release is quasi-static and damped: the transfer alone, no FLIP.
+  const TransferResult transfer =
+      kernels_.grid_to_points(grid_, apic_, usl, relaxing ? 0.0 : flip_, mass_floor(), points_, work_);
   if (recording_) {
     // The interpolation's loss: the nodes' kinetic energy after the update and the walls, weighed
     // by the material's own nodal masses (those of the points' weights), minus the points' new one.

@@ -174,6 +174,7 @@ class Simulation {
   Workspace work_;
   Vec2 gravity_;
   bool apic_ = true;
+  double flip_ = 0.0;            // solver.flip_fraction, after release
   bool usl_ = true;
   bool fbar_ = true;
   double cfl_ = 0.3;

@@ -146,14 +146,15 @@ void momentum_to_grid(const Points& points, const Workspace& work, bool apic, Gr
 }
 
 template <class Shape>
-TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, const Points& points,
-                              Workspace& work) {
+TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
+                              const Points& points, Workspace& work) {
   const double inertia_inverse = Shape::inertia_inverse(grid.geometry.cell_size);
   const auto n = static_cast<std::int64_t>(points.size());
   double max_speed_squared = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_speed_squared) if (worth_parallel(points.size()))
   for (std::int64_t p = 0; p < n; ++p) {
     Vec2 v = Vec2::Zero();
+    Vec2 v_old = Vec2::Zero();  // sum w v_i before the update (FLIP only)
     Mat2 B = Mat2::Zero();   // sum w v_i (x_i - x_p)^T
     Mat2 L = Mat2::Zero();   // sum v_i grad(w)^T
     for_stencil<Shape>(grid.geometry, points.x[p], [&](int node, double w, const Vec2& grad, const Vec2& dx) {
@@ -161,7 +162,9 @@ TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, c
       v += w * vi;
       L += vi * grad.transpose();
       if constexpr (!Shape::is_linear) B += w * vi * dx.transpose();
+      if (flip > 0.0 && grid.mass[node] > mass_floor) v_old += (w / grid.mass[node]) * grid.momentum[node];
     });
+    if (flip > 0.0) v += flip * (points.v[p] - v_old);
     work.v_next[p] = v;
     work.C_next[p] = apic ? (Shape::is_linear ? L : Mat2(inertia_inverse * B)) : Mat2::Zero();
     if (with_gradient) work.velocity_gradient[p] = L;

@@ -112,9 +112,11 @@ struct Kernels {
   // MUSL's second transfer: momentum only, from the updated point velocities (v_next, C_next).
   void (*momentum_to_grid)(const Points& points, const Workspace& work, bool apic, Grid& grid);
   // Velocities and the APIC matrix into the workspace (v_next, C_next); the velocity gradient
-  // too when `with_gradient` (USL).
-  TransferResult (*grid_to_points)(const Grid& grid, bool apic, bool with_gradient, const Points& points,
-                                   Workspace& work);
+  // too when `with_gradient` (USL). With flip > 0 each point also keeps that share of its own
+  // velocity's departure from the old nodal field, v_p + sum w (v_i - m_i^-1 p_i) at flip = 1
+  // (FLIP), read from the nodal momenta points-to-grid left (nodes at or below mass_floor: zero).
+  TransferResult (*grid_to_points)(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
+                                   const Points& points, Workspace& work);
   // The velocity gradient alone (MUSL), at the points' current positions.
   void (*velocity_gradient)(const Grid& grid, const Points& points, Workspace& work);
 };

@@ -8,11 +8,14 @@ namespace {
 
 constexpr double infinite_friction = std::numeric_limits<double>::infinity();
 
-std::string degrees(double radians) {
+// A number rounded to two decimals, without trailing zeros.
+std::string two_decimals(double value) {
   std::ostringstream text;
-  text << std::round(radians * 180.0 / M_PI * 100.0) / 100.0 << " deg";
+  text << std::round(value * 100.0) / 100.0;
   return text.str();
 }
+
+std::string degrees(double radians) { return two_decimals(radians * 180.0 / M_PI) + " deg"; }
 
 // C2009 para. 21: the base is no-slip and the material next to it is weakened to the basal friction
 // angle and cohesion, so that it shears there instead of at the wall.
@@ -106,7 +109,8 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   }
   physics.active.push_back(std::string("momentum balance: explicit material point method, ") + grid_name +
                            " shape functions, " + (site.solver.scheme == config::TransferScheme::usl ? "USL" : "MUSL") +
-                           ", " + (scene.config.solver.transfer == config::VelocityTransfer::apic ? "APIC" : "PIC") + " transfer");
+                           ", " + (scene.config.solver.transfer == config::VelocityTransfer::apic ? "APIC" : "PIC") + " transfer" +
+                           (site.solver.flip_fraction > 0.0 ? " with FLIP fraction " + two_decimals(site.solver.flip_fraction) : ""));
   const auto& material = scene.materials.front();
   if (const auto* mc = std::get_if<MohrCoulomb>(&material.model)) {
     physics.active.push_back("Mohr-Coulomb elastoplasticity of '" + material.name + "' (phi = " +

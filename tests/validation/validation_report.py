@@ -400,7 +400,7 @@ def options(study, out, series):
     out.append("| option | h (m) | dL (m) | error | H_fin (m) | volume change | CPU time (s) |")
     out.append("|---|---|---|---|---|---|---|")
     curves = {}
-    for label in ["linear_pic", "musl", "pic", "ppc3", "no_fbar"]:
+    for label in ["linear_pic", "musl", "pic", "ppc3", "no_fbar", "flip0.9"]:
         rows = convergence_series(study, "options", label)
         curves[label] = rows
         for r in rows:

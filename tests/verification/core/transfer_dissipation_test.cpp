@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct Transfer {
   config::ShapeFunction shape;
   config::VelocityTransfer velocity;
   std::string name;
+  double flip = 0.0;   // solver.flip_fraction
 };
 
 const Transfer all_transfers[] = {
@@ -34,6 +36,8 @@ const Transfer all_transfers[] = {
     {config::ShapeFunction::bspline2, config::VelocityTransfer::pic, "bspline2 pic"},
     {config::ShapeFunction::linear, config::VelocityTransfer::apic, "linear apic"},
     {config::ShapeFunction::linear, config::VelocityTransfer::pic, "linear pic"},
+    {config::ShapeFunction::bspline2, config::VelocityTransfer::apic, "bspline2 apic flip 0.9", 0.9},
+    {config::ShapeFunction::linear, config::VelocityTransfer::pic, "linear pic flip 1", 1.0},
 };
 
 // An elastic block (or none, for points added by hand) far from the grid's edges, no walls, zero
@@ -52,6 +56,7 @@ domain::Scene free_scene(const Transfer& transfer, double cell_size, int n_cells
   scene.config.initial.relaxation_max_steps = 1;
   scene.grid.shape = transfer.shape;
   scene.config.solver.transfer = transfer.velocity;
+  scene.config.solver.flip_fraction = transfer.flip;
   scene.config.solver.threads = 1;
   return scene;
 }
@@ -101,6 +106,7 @@ TEST(TransferDissipation, UniformMotionLosesNothing) {
 // so do the later steps (a uniform field, above). Round-off as above: 1e-12 of the loss.
 TEST(TransferDissipation, TwoPointsAtOnePlaceLoseWhatTheirInelasticCollisionLoses) {
   for (const auto& transfer : all_transfers) {
+    if (transfer.flip > 0.0) continue;  // FLIP keeps part of their relative velocity: the test below
     SCOPED_TRACE(transfer.name);
     const double h = 0.1;
     core::Simulation simulation(free_scene(transfer, h, 8, 0.0, 0.0));
@@ -133,23 +139,72 @@ TEST(TransferDissipation, TwoPointsAtOnePlaceLoseWhatTheirInelasticCollisionLose
 //   all the nodal energy (two nodes: the nodal field is exactly affine): grid-to-points loses
 //   nothing, in all 3/4 m U^2. (Leaving the affine part out would book 3/16 m U^2 as lost here
 //   and win it back at the next projection.)
-// Only the first step: afterwards the points' stress acts. Round-off: 1e-12 of the loss.
+// - A FLIP fraction f adds f (v_p - U/4 sign) = +-3/4 f U (no force: the nodal velocities are
+//   the old ones): the points move at +-(1 + 3 f) U / 4, C unchanged, so the loss is m U^2 -
+//   m ((1 + 3 f) U / 4)^2, less 3/16 m U^2 with APIC. With APIC and f = 1 that is -3/16 m U^2:
+//   FLIP on top of APIC makes energy here (the points keep their own velocities and the affine
+//   part too), and the account books it as a negative loss.
+// Only the first step: afterwards the points' stress acts. The step's internal work (the elastic
+// energy of the compression the nodal field starts, 9 % of m U^2 here) is taken at its end,
+// before the next step's force takes it from the kinetic energy; with a FLIP fraction near 1 the
+// points have not yet paid for it and the energy guard would stop the step, so the guard is off
+// here (its own tests are elsewhere). Round-off: 1e-12 of m U^2.
 TEST(TransferDissipation, TwoPointsInALinearCellLoseTheHandComputedEnergy) {
   for (const auto velocity : {config::VelocityTransfer::pic, config::VelocityTransfer::apic}) {
-    const bool apic = velocity == config::VelocityTransfer::apic;
-    SCOPED_TRACE(apic ? "apic" : "pic");
-    const double h = 0.1, U = 0.8, area = 0.002;
-    core::Simulation simulation(free_scene({config::ShapeFunction::linear, velocity, ""}, h, 8, 0.0, 0.0));
-    simulation.mutable_points() = core::Points{};
-    simulation.mutable_points().add(Vec2(3.25 * h, 3.5 * h), area, density, 0, 0);
-    simulation.mutable_points().add(Vec2(3.75 * h, 3.5 * h), area, density, 0, 0);
-    simulation.form_initial_state();
-    set_velocities(simulation, {Vec2(U, 0.0), Vec2(-U, 0.0)});
-    const double m = density * area;
-    const double expected = (apic ? 0.75 : 15.0 / 16.0) * m * U * U;
-    simulation.step();
-    EXPECT_NEAR(simulation.energies().transfer_dissipation, expected, 1e-12 * expected);
-    EXPECT_NEAR(simulation.energies().kinetic, m * U * U / 16.0, 1e-12 * m * U * U);
+    for (const double flip : {0.0, 0.5, 1.0}) {
+      const bool apic = velocity == config::VelocityTransfer::apic;
+      SCOPED_TRACE(std::string(apic ? "apic" : "pic") + ", flip " + std::to_string(flip));
+      const double h = 0.1, U = 0.8, area = 0.002;
+      domain::Scene scene = free_scene({config::ShapeFunction::linear, velocity, "", flip}, h, 8, 0.0, 0.0);
+      scene.config.solver.energy_rise_limit = std::numeric_limits<double>::infinity();
+      core::Simulation simulation(scene);
+      simulation.mutable_points() = core::Points{};
+      simulation.mutable_points().add(Vec2(3.25 * h, 3.5 * h), area, density, 0, 0);
+      simulation.mutable_points().add(Vec2(3.75 * h, 3.5 * h), area, density, 0, 0);
+      simulation.form_initial_state();
+      set_velocities(simulation, {Vec2(U, 0.0), Vec2(-U, 0.0)});
+      const double m = density * area;
+      const double speed = (1.0 + 3.0 * flip) * U / 4.0;
+      const double expected = m * U * U - m * speed * speed - (apic ? 3.0 / 16.0 * m * U * U : 0.0);
+      simulation.step();
+      EXPECT_NEAR(simulation.energies().transfer_dissipation, expected, 1e-12 * m * U * U);
+      EXPECT_NEAR(simulation.energies().kinetic, m * speed * speed, 1e-12 * m * U * U);
+    }
+  }
+}
+
+// FLIP, on the two points at one place above: the nodal field is the uniform mean v and no force
+// acts, so the old and new nodal fields are equal and a FLIP fraction f gives each point
+// v + f (v_p - v), C = 0. The points keep the share f of their velocities relative to the mean,
+// hence f^2 of its energy, and the first step loses (1 - f^2) of the inelastic collision's loss.
+// Only the first step: the points then move apart. Round-off: 1e-12 of that loss.
+TEST(TransferDissipation, FlipFractionKeepsItsShareOfTheRelativeVelocity) {
+  for (const auto& transfer : all_transfers) {
+    if (transfer.flip > 0.0) continue;  // the fraction is the loop's
+    for (const double flip : {0.5, 1.0}) {
+      SCOPED_TRACE(transfer.name + ", flip " + std::to_string(flip));
+      const double h = 0.1;
+      core::Simulation simulation(free_scene({transfer.shape, transfer.velocity, "", flip}, h, 8, 0.0, 0.0));
+      simulation.mutable_points() = core::Points{};
+      const Vec2 place(0.3617, 0.4282);
+      const double area_a = 0.0025, area_b = 0.0015;
+      simulation.mutable_points().add(place, area_a, density, 0, 0);
+      simulation.mutable_points().add(place, area_b, density, 0, 0);
+      simulation.form_initial_state();
+      const Vec2 v_a(1.5, -0.5), v_b(-0.5, 1.0);
+      set_velocities(simulation, {v_a, v_b});
+      const double m_a = density * area_a, m_b = density * area_b;
+      const double collision_loss = 0.5 * m_a * m_b / (m_a + m_b) * (v_a - v_b).squaredNorm();
+      const Vec2 mean = (m_a * v_a + m_b * v_b) / (m_a + m_b);
+      simulation.step();
+      EXPECT_NEAR(simulation.energies().transfer_dissipation, (1.0 - flip * flip) * collision_loss,
+                  1e-12 * collision_loss);
+      const core::Points& points = simulation.points();
+      for (std::size_t p = 0; p < points.size(); ++p) {
+        const Vec2 expected = mean + flip * ((points.id[p] == 0 ? v_a : v_b) - mean);
+        EXPECT_NEAR((points.v[p] - expected).norm(), 0.0, 1e-12);
+      }
+    }
   }
 }
 
