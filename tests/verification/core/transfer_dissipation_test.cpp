@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,28 @@ void set_velocities(core::Simulation& simulation, const std::vector<Vec2>& veloc
   simulation.restore(state);
 }
 
+// Two points at one place (anywhere inside a cell), masses m_a = 4 kg/m and m_b = 2.4 kg/m,
+// velocities v_a and v_b, set in motion as at release.
+struct TwoPointsAtOnePlace {
+  static constexpr double area_a = 0.0025, area_b = 0.0015;
+  const double m_a = density * area_a, m_b = density * area_b;
+  const Vec2 v_a{1.5, -0.5}, v_b{-0.5, 1.0};
+  std::unique_ptr<core::Simulation> simulation;
+
+  explicit TwoPointsAtOnePlace(const Transfer& transfer)
+      : simulation(std::make_unique<core::Simulation>(free_scene(transfer, 0.1, 8, 0.0, 0.0))) {
+    const Vec2 place(0.3617, 0.4282);
+    simulation->mutable_points() = core::Points{};
+    simulation->mutable_points().add(place, area_a, density, 0, 0);
+    simulation->mutable_points().add(place, area_b, density, 0, 0);
+    simulation->form_initial_state();
+    set_velocities(*simulation, {v_a, v_b});
+  }
+  // What their perfectly inelastic collision loses, and their momentum-weighted mean velocity.
+  double collision_loss() const { return 0.5 * m_a * m_b / (m_a + m_b) * (v_a - v_b).squaredNorm(); }
+  Vec2 mean() const { return (m_a * v_a + m_b * v_b) / (m_a + m_b); }
+};
+
 // A uniform velocity field loses nothing: points-to-grid gives every node with mass the common
 // velocity (a weighted mean of equal vectors), no force acts (zero stress, and the velocity
 // gradient sum_i v grad w_ip = v (sum_i grad w_ip)^T = 0 keeps it zero), and grid-to-points
@@ -108,22 +131,12 @@ TEST(TransferDissipation, TwoPointsAtOnePlaceLoseWhatTheirInelasticCollisionLose
   for (const auto& transfer : all_transfers) {
     if (transfer.flip > 0.0) continue;  // FLIP keeps part of their relative velocity: the test below
     SCOPED_TRACE(transfer.name);
-    const double h = 0.1;
-    core::Simulation simulation(free_scene(transfer, h, 8, 0.0, 0.0));
-    simulation.mutable_points() = core::Points{};
-    const Vec2 place(0.3617, 0.4282);                      // anywhere inside a cell
-    const double area_a = 0.0025, area_b = 0.0015;         // m_a = 4 kg/m, m_b = 2.4 kg/m
-    simulation.mutable_points().add(place, area_a, density, 0, 0);
-    simulation.mutable_points().add(place, area_b, density, 0, 0);
-    simulation.form_initial_state();
-    const Vec2 v_a(1.5, -0.5), v_b(-0.5, 1.0);
-    set_velocities(simulation, {v_a, v_b});
-    const double m_a = density * area_a, m_b = density * area_b;
-    const double collision_loss = 0.5 * m_a * m_b / (m_a + m_b) * (v_a - v_b).squaredNorm();
-    simulation.step();
-    EXPECT_NEAR(simulation.energies().transfer_dissipation, collision_loss, 1e-12 * collision_loss);
-    for (int k = 0; k < 20; ++k) simulation.step();
-    EXPECT_NEAR(simulation.energies().transfer_dissipation, collision_loss, 1e-12 * collision_loss);
+    TwoPointsAtOnePlace pair(transfer);
+    const double collision_loss = pair.collision_loss();
+    pair.simulation->step();
+    EXPECT_NEAR(pair.simulation->energies().transfer_dissipation, collision_loss, 1e-12 * collision_loss);
+    for (int k = 0; k < 20; ++k) pair.simulation->step();
+    EXPECT_NEAR(pair.simulation->energies().transfer_dissipation, collision_loss, 1e-12 * collision_loss);
   }
 }
 
@@ -183,25 +196,14 @@ TEST(TransferDissipation, FlipFractionKeepsItsShareOfTheRelativeVelocity) {
     if (transfer.flip > 0.0) continue;  // the fraction is the loop's
     for (const double flip : {0.5, 1.0}) {
       SCOPED_TRACE(transfer.name + ", flip " + std::to_string(flip));
-      const double h = 0.1;
-      core::Simulation simulation(free_scene({transfer.shape, transfer.velocity, "", flip}, h, 8, 0.0, 0.0));
-      simulation.mutable_points() = core::Points{};
-      const Vec2 place(0.3617, 0.4282);
-      const double area_a = 0.0025, area_b = 0.0015;
-      simulation.mutable_points().add(place, area_a, density, 0, 0);
-      simulation.mutable_points().add(place, area_b, density, 0, 0);
-      simulation.form_initial_state();
-      const Vec2 v_a(1.5, -0.5), v_b(-0.5, 1.0);
-      set_velocities(simulation, {v_a, v_b});
-      const double m_a = density * area_a, m_b = density * area_b;
-      const double collision_loss = 0.5 * m_a * m_b / (m_a + m_b) * (v_a - v_b).squaredNorm();
-      const Vec2 mean = (m_a * v_a + m_b * v_b) / (m_a + m_b);
-      simulation.step();
-      EXPECT_NEAR(simulation.energies().transfer_dissipation, (1.0 - flip * flip) * collision_loss,
+      TwoPointsAtOnePlace pair({transfer.shape, transfer.velocity, "", flip});
+      const double collision_loss = pair.collision_loss();
+      pair.simulation->step();
+      EXPECT_NEAR(pair.simulation->energies().transfer_dissipation, (1.0 - flip * flip) * collision_loss,
                   1e-12 * collision_loss);
-      const core::Points& points = simulation.points();
+      const core::Points& points = pair.simulation->points();
       for (std::size_t p = 0; p < points.size(); ++p) {
-        const Vec2 expected = mean + flip * ((points.id[p] == 0 ? v_a : v_b) - mean);
+        const Vec2 expected = pair.mean() + flip * ((points.id[p] == 0 ? pair.v_a : pair.v_b) - pair.mean());
         EXPECT_NEAR((points.v[p] - expected).norm(), 0.0, 1e-12);
       }
     }
