@@ -145,9 +145,10 @@ void momentum_to_grid(const Points& points, const Workspace& work, bool apic, Gr
   });
 }
 
-template <class Shape>
-TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
-                              const Points& points, Workspace& work) {
+// With_flip a template argument, so that the default path (no FLIP) is the plain transfer's code.
+template <class Shape, bool with_flip>
+TransferResult grid_to_points_with(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
+                                   const Points& points, Workspace& work) {
   const double inertia_inverse = Shape::inertia_inverse(grid.geometry.cell_size);
   const auto n = static_cast<std::int64_t>(points.size());
   double max_speed_squared = 0.0;
@@ -162,15 +163,24 @@ TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, d
       v += w * vi;
       L += vi * grad.transpose();
       if constexpr (!Shape::is_linear) B += w * vi * dx.transpose();
-      if (flip > 0.0 && grid.mass[node] > mass_floor) v_old += (w / grid.mass[node]) * grid.momentum[node];
+      if constexpr (with_flip) {
+        if (grid.mass[node] > mass_floor) v_old += (w / grid.mass[node]) * grid.momentum[node];
+      }
     });
-    if (flip > 0.0) v += flip * (points.v[p] - v_old);
+    if constexpr (with_flip) v += flip * (points.v[p] - v_old);
     work.v_next[p] = v;
     work.C_next[p] = apic ? (Shape::is_linear ? L : Mat2(inertia_inverse * B)) : Mat2::Zero();
     if (with_gradient) work.velocity_gradient[p] = L;
     max_speed_squared = std::max(max_speed_squared, v.squaredNorm());
   }
   return {std::sqrt(max_speed_squared)};
+}
+
+template <class Shape>
+TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
+                              const Points& points, Workspace& work) {
+  return flip > 0.0 ? grid_to_points_with<Shape, true>(grid, apic, with_gradient, flip, mass_floor, points, work)
+                    : grid_to_points_with<Shape, false>(grid, apic, with_gradient, flip, mass_floor, points, work);
 }
 
 template <class Shape>
