@@ -94,6 +94,10 @@ namespace {
 template <class Shape, class Visit>
 inline void for_stencil(const GridGeometry& grid, const Vec2& x, Visit&& visit) {
   const auto s = Shape::at(x, grid);
+  // Rows not unrolled: g++ 12 unrolls the whole 3 x 3 B-spline stencil of grid-to-points into
+  // slower code (grid-to-points 0.61 x the time a step with the rows kept as a loop, the other
+  // phases and the linear functions' unchanged, the bits the same; docs/performance.md).
+#pragma GCC unroll 1
   for (int b = 0; b < Shape::n; ++b) {
     const int j = s.base_j + b;
     for (int a = 0; a < Shape::n; ++a) {
