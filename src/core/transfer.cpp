@@ -94,9 +94,9 @@ namespace {
 template <class Shape, class Visit>
 inline void for_stencil(const GridGeometry& grid, const Vec2& x, Visit&& visit) {
   const auto s = Shape::at(x, grid);
-  // Rows not unrolled: g++ 12 unrolls the whole 3 x 3 B-spline stencil of grid-to-points into
-  // slower code (grid-to-points 0.61 x the time a step with the rows kept as a loop, the other
-  // phases and the linear functions' unchanged, the bits the same; docs/performance.md).
+  // The rows stay a loop: g++ 12 unrolls the whole 3 x 3 B-spline stencil of grid-to-points into
+  // slower code. Kept a loop, grid-to-points takes 0.56-0.61 x the time, the other phases and the
+  // linear functions are unchanged, and the bits are the same (docs/performance.md).
 #pragma GCC unroll 1
   for (int b = 0; b < Shape::n; ++b) {
     const int j = s.base_j + b;
