@@ -303,6 +303,17 @@ def friction(study, out, checks):
         checks.append((title, "dL(phi_b = 10) / dL(phi_b = 30), a = 3.2", f"{ratio:.3f}", "< 1.3", ratio < 1.3))
 
 
+def series_labels(study, group):
+    """The labels of a group's cell-size series, in the study's order: its cases are named
+    <label>_<k>, k counting the sizes (the study file's [group.cross] of grid.cell_size_m)."""
+    labels = []
+    for row in study.cases.values():
+        label = row["label"].rsplit("_", 1)[0]
+        if row["group"] == group and label not in labels:
+            labels.append(label)
+    return labels
+
+
 def convergence_series(study, group, label):
     cases = sorted((r for c, r in study.cases.items() if r["group"] == group and r["label"].startswith(label + "_")
                     and r["status"] == "finished"), key=lambda r: -number(r["cell_size_m"]))
@@ -351,7 +362,7 @@ def convergence(study, out, checks):
     out.append("\n### Convergence in the cell size (error against run time)\n")
     for group, title in [("convergence", "Coulomb base"), ("convergence_weak_layer", "C2009's weak layer"),
                          ("convergence_weak_layer_fixed", "C2009's weak layer, 12.5 mm thick at every h")]:
-        for label in ["a3.2", "a10"]:
+        for label in series_labels(study, group):
             rows = convergence_series(study, group, label)
             if not rows:
                 continue
@@ -400,7 +411,7 @@ def options(study, out, series):
     out.append("| option | h (m) | dL (m) | error | H_fin (m) | volume change | CPU time (s) |")
     out.append("|---|---|---|---|---|---|---|")
     curves = {}
-    for label in ["linear_pic", "musl", "pic", "ppc3", "no_fbar", "flip0.9"]:
+    for label in series_labels(study, "options"):
         rows = convergence_series(study, "options", label)
         curves[label] = rows
         for r in rows:
