@@ -58,6 +58,9 @@ enum class BaseModel { coulomb, weak_layer };
 // The weak layer: a band of the grid, weakening whatever material is in it (the first model), or
 // the material that lay in that band at release, weak wherever it flows (docs/theory.md, "Walls and base").
 enum class LayerKind { band, material };
+// Where the Coulomb base puts its friction: on the base's line of nodes, or on every node its normal
+// reaction reaches, in proportion (docs/theory.md, "Walls and base").
+enum class FrictionNodes { wall_line, normal_reaction };
 enum class ShapeFunction { bspline2, linear };
 enum class Seeding { gmsh, lattice };
 enum class TransferScheme { usl, musl };
@@ -80,6 +83,7 @@ struct BaseConfig {
   int layer_cells = 1;              // weak layer thickness in cells
   double layer_thickness = 0.0;     // m, weak layer thickness; 0 = layer_cells cells
   LayerKind layer_kind = LayerKind::band;
+  FrictionNodes friction_nodes = FrictionNodes::wall_line;  // coulomb only
 };
 
 struct WallsConfig {

@@ -201,6 +201,12 @@ std::vector<SiteKey> make_site_keys() {
                            "material is in it, or the material that lies in that band at release, weak wherever "
                            "it flows while the material arriving later at the base keeps its own strength."),
       std::string("band")));
+  keys.push_back(added_later(
+      choice<S, FrictionNodes>("base.friction_nodes", {"wall_line", "normal_reaction"},
+                               [](auto& s) -> auto& { return s.base.friction_nodes; },
+                               "Where Coulomb friction acts (coulomb only): on the base's line of grid nodes, or "
+                               "on every node the base's normal reaction reaches, in proportion to it."),
+      std::string("wall_line")));
   // [walls]
   keys.push_back(real<S>("walls.back_friction_angle_deg", degree, closed(0, 89),
                          [](auto& s) -> auto& { return s.walls.back_friction_angle; },

@@ -25,6 +25,12 @@ Vec2 image(const Vec2& v, int axis, double tangent_sign) {
   return r;
 }
 
+// Coulomb friction on one node: the tangential velocity falls by impulse / mass, but not past zero.
+void slow_down(double& v_tangent, double impulse, double mass) {
+  if (mass <= 0.0) return;
+  v_tangent -= std::copysign(std::min(std::abs(v_tangent), impulse / mass), v_tangent);
+}
+
 double tangent_sign(const WallState& state) { return std::isfinite(state.wall.friction_coefficient) ? 1.0 : -1.0; }
 
 }  // namespace
@@ -199,18 +205,40 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
       const int wall_node = node_at(grid_, state, 0, contact.along);
       // The wall's normal impulse on the real material: the change of its normal momentum on the
       // nodes across the wall (the image conserves the tangential momentum).
+      const auto normal_impulse = [&](const NodeBefore& node) {
+        return side * (node.mass * grid.velocity[node.node][axis] - node.momentum[axis]);
+      };
       double push = 0.0;
-      for (const auto& node : contact.nodes) push += side * (node.mass * grid.velocity[node.node][axis] - node.momentum[axis]);
+      for (const auto& node : contact.nodes) push += normal_impulse(node);
       push = std::max(0.0, push);
       total_push += push;
       if (!frictional) continue;
-      // Coulomb: the tangential impulse is at most mu times the normal one, given to the wall node,
-      // which holds the real material's share and its image's (half of its doubled mass each).
-      const double real_mass = 0.5 * grid.mass[wall_node];
-      if (real_mass <= 0.0) continue;
-      double& v_tangent = grid.velocity[wall_node][tangent];
-      const double dv = std::min(std::abs(v_tangent), mu * push / real_mass);
-      v_tangent -= std::copysign(dv, v_tangent);
+      if (!state.wall.friction_follows_reaction) {
+        // Coulomb: the tangential impulse is at most mu times the normal one, given to the wall
+        // node, which holds the real material's share and its image's (half of its doubled mass each).
+        slow_down(grid.velocity[wall_node][tangent], mu * push, 0.5 * grid.mass[wall_node]);
+        continue;
+      }
+      // The same impulse mu * push, shared among the nodes in proportion to the normal impulse each
+      // took (its positive part): the wall node's, and that of each node inside with its ghost
+      // image, whose real material moves with it (the image keeps the tangential velocity).
+      double share[GridGeometry::ghost + 1];
+      double shares = 0.0;
+      for (int k = 0; k <= GridGeometry::ghost; ++k) {
+        share[k] = normal_impulse(contact.nodes[GridGeometry::ghost + k]);
+        if (k > 0) share[k] += normal_impulse(contact.nodes[GridGeometry::ghost - k]);
+        share[k] = std::max(0.0, share[k]);
+        shares += share[k];
+      }
+      if (shares <= 0.0) continue;
+      slow_down(grid.velocity[wall_node][tangent], mu * push * share[0] / shares, 0.5 * grid.mass[wall_node]);
+      for (int k = 1; k <= GridGeometry::ghost; ++k) {
+        const int inside = contact.nodes[GridGeometry::ghost + k].node;
+        const int ghost_node = contact.nodes[GridGeometry::ghost - k].node;
+        const double before = grid.velocity[inside][tangent];
+        slow_down(grid.velocity[inside][tangent], mu * push * share[k] / shares, grid.mass[inside]);
+        grid.velocity[ghost_node][tangent] += grid.velocity[inside][tangent] - before;
+      }
     }
     if (dt > 0.0) state.normal_force = total_push / dt;
     if (!record) continue;

@@ -10,7 +10,9 @@
 // - contact: the image is there only where the material pushes into the wall (a unilateral wall:
 //   it lifts off freely), and Coulomb friction acts on the wall nodes: the tangential momentum is
 //   reduced by mu times the normal momentum the wall stopped (mu infinite: no slip, and the image
-//   then moves tangentially against the material so that the velocity vanishes on the wall).
+//   then moves tangentially against the material so that the velocity vanishes on the wall). With
+//   Wall::friction_follows_reaction that impulse is shared among the wall node and the nodes inside
+//   in proportion to the normal impulse each took.
 #include <vector>
 
 #include "core/grid.hpp"

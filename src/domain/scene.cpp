@@ -83,6 +83,7 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   Wall base{.name = "base", .axis = 1, .position = 0.0, .material_side = +1, .kind = WallKind::contact};
   if (site.base.model == config::BaseModel::coulomb) {
     base.friction_coefficient = std::tan(site.base.friction_angle);
+    base.friction_follows_reaction = site.base.friction_nodes == config::FrictionNodes::normal_reaction;
   } else {
     base.friction_coefficient = infinite_friction;
     scene.weak_layer.active = true;
@@ -132,7 +133,8 @@ Scene build_step_collapse(const config::SiteConfig& site) {
     physics.active.push_back(scaled.str());
   }
   physics.active.push_back(site.base.model == config::BaseModel::coulomb
-                               ? "Coulomb friction on the base (phi_b = " + degrees(site.base.friction_angle) + ")"
+                               ? "Coulomb friction on the base (phi_b = " + degrees(site.base.friction_angle) +
+                                     (base.friction_follows_reaction ? ", on the nodes its normal reaction reaches)" : ")")
                                : "no-slip base with a weakened layer " +
                                      (site.base.layer_thickness > 0.0
                                           ? (std::ostringstream() << site.base.layer_thickness << " m").str()

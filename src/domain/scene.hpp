@@ -42,6 +42,9 @@ struct Wall {
   double friction_coefficient = 0.0;
   double normal_velocity = 0.0;   // m/s along the inward normal: a moving wall (tests, triggers)
   double removal_time = std::numeric_limits<double>::infinity();  // s; a gate is removed then
+  // Contact walls: the friction goes to every node the normal reaction reaches, in proportion to
+  // the normal impulse each took, instead of to the wall's own line of nodes only.
+  bool friction_follows_reaction = false;
 };
 
 // C2009's base model: below `top` the material's strength is replaced by the weakened one; with

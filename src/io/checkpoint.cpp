@@ -278,7 +278,7 @@ void write_points(hid_t file, const core::Points& points) {
 void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
   Handle group = create_group(file, "walls");
   std::vector<std::string> name, kind;
-  std::vector<std::int32_t> axis, material_side, node_line, active;
+  std::vector<std::int32_t> axis, material_side, node_line, active, friction_follows_reaction;
   std::vector<double> position, friction, normal_velocity, removal_time, normal_force, dissipated, work;
   for (const auto& state : walls) {
     const auto& wall = state.wall;
@@ -290,6 +290,7 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
     active.push_back(state.active ? 1 : 0);
     position.push_back(wall.position);
     friction.push_back(wall.friction_coefficient);
+    friction_follows_reaction.push_back(wall.friction_follows_reaction ? 1 : 0);
     normal_velocity.push_back(wall.normal_velocity);
     removal_time.push_back(wall.removal_time);
     normal_force.push_back(state.normal_force);
@@ -302,6 +303,8 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
   write_array(group, "material_side", material_side, 1, "+1: material at larger coordinates, -1: smaller");
   write_array(group, "position_m", position, 1);
   write_array(group, "friction_coefficient", friction, 1);
+  write_array(group, "friction_follows_reaction", friction_follows_reaction, 1,
+              "1: the friction is shared among the nodes the normal reaction reaches (base.friction_nodes)");
   write_array(group, "normal_velocity_m_s", normal_velocity, 1);
   write_array(group, "removal_time_s", removal_time, 1);
   write_array(group, "node_line", node_line, 1, "grid index of the wall line");
@@ -570,6 +573,12 @@ std::vector<core::WallState> read_walls(const Reader& reader, hid_t file) {
   const auto material_side = reader.array<std::int32_t>(group, where, "material_side", 1, n);
   const auto position = reader.array<double>(group, where, "position_m", 1, n);
   const auto friction = reader.array<double>(group, where, "friction_coefficient", 1, n);
+  // Written since base.friction_nodes (2026-12-20); a checkpoint from before holds the only friction
+  // there was then, on the wall's line of nodes.
+  const auto friction_follows_reaction =
+      H5Lexists(group, "friction_follows_reaction", H5P_DEFAULT) > 0
+          ? reader.array<std::int32_t>(group, where, "friction_follows_reaction", 1, n)
+          : std::vector<std::int32_t>(static_cast<std::size_t>(n), 0);
   const auto normal_velocity = reader.array<double>(group, where, "normal_velocity_m_s", 1, n);
   const auto removal_time = reader.array<double>(group, where, "removal_time_s", 1, n);
   const auto node_line = reader.array<std::int32_t>(group, where, "node_line", 1, n);
@@ -589,6 +598,7 @@ std::vector<core::WallState> read_walls(const Reader& reader, hid_t file) {
     wall.material_side = material_side[w];
     wall.position = position[w];
     wall.friction_coefficient = friction[w];
+    wall.friction_follows_reaction = friction_follows_reaction[w] != 0;
     wall.normal_velocity = normal_velocity[w];
     wall.removal_time = removal_time[w];
     walls[w].node_line = node_line[w];

@@ -93,6 +93,7 @@ Checkpoint example_checkpoint(int n_points) {
   back.dissipated = 0.0;
   core::WallState gate;
   gate.wall = {"gate", 0, 0.2, -1, domain::WallKind::contact, std::numeric_limits<double>::infinity(), -0.25, 0.05};
+  gate.wall.friction_follows_reaction = true;
   gate.node_line = 6;
   gate.active = false;
   gate.normal_force = -0.0;
@@ -189,6 +190,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_EQ(u.wall.material_side, v.wall.material_side);
     EXPECT_EQ(u.wall.kind, v.wall.kind);
     EXPECT_TRUE(same_bits(u.wall.friction_coefficient, v.wall.friction_coefficient));
+    EXPECT_EQ(u.wall.friction_follows_reaction, v.wall.friction_follows_reaction);
     EXPECT_TRUE(same_bits(u.wall.normal_velocity, v.wall.normal_velocity));
     EXPECT_TRUE(same_bits(u.wall.removal_time, v.wall.removal_time));
     EXPECT_EQ(u.node_line, v.node_line);

@@ -2,7 +2,8 @@
 // by theta). Held by a no-slip base while its weight settles (so its stress is the settled one
 // and nothing vibrates at release), then given the base friction phi_b at t = 0. Rigid-block
 // mechanics: while sliding, the centre of mass moves by 0.5 g (sin th - tan phi_b cos th) t^2;
-// when tan phi_b >= tan th, it does not move at all.
+// when tan phi_b >= tan th, it does not move at all. Both hold wherever on the nodes near the base
+// the friction acts (base.friction_nodes): the block's total tangential impulse is the same.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,8 +20,9 @@ constexpr double block_x0 = 0.05;
 constexpr double block_width = 8 * h;
 constexpr double block_height = 4 * h;
 
-// The block settled on a no-slip base, given the friction angle phi_b from t = 0 on.
-core::Simulation released_block(double theta_deg, double phi_b_deg) {
+// The block settled on a no-slip base, given the friction angle phi_b from t = 0 on, on the base's
+// line of nodes or on every node its normal reaction reaches.
+core::Simulation released_block(double theta_deg, double phi_b_deg, bool friction_follows_reaction) {
   const double theta = theta_deg * M_PI / 180.0;
   auto scene = testing::block_scene(testing::elastic_material(2000.0, 5.0e6, 0.25), h, 48, 8, block_x0, block_width,
                                     block_height);
@@ -32,6 +34,7 @@ core::Simulation released_block(double theta_deg, double phi_b_deg) {
   core::Simulation simulation(scene);
   simulation.form_initial_state();
   simulation.wall("base").friction_coefficient = std::tan(phi_b_deg * M_PI / 180.0);
+  simulation.wall("base").friction_follows_reaction = friction_follows_reaction;
   return simulation;
 }
 
@@ -44,9 +47,11 @@ double centre_of_mass_x(const core::Points& points) {
   return moment / mass;
 }
 
-TEST(BlockOnIncline, SlidesWithCoulombAcceleration) {
+class BlockOnIncline : public ::testing::TestWithParam<bool> {};
+
+TEST_P(BlockOnIncline, SlidesWithCoulombAcceleration) {
   const double theta = 30.0, phi_b = 20.0;
-  core::Simulation simulation = released_block(theta, phi_b);
+  core::Simulation simulation = released_block(theta, phi_b, GetParam());
   const double x_start = centre_of_mass_x(simulation.points());
   const double end = 0.5;
   while (simulation.time() < end) simulation.step();
@@ -59,8 +64,8 @@ TEST(BlockOnIncline, SlidesWithCoulombAcceleration) {
   EXPECT_NEAR(moved, expected, 0.01 * expected);
 }
 
-TEST(BlockOnIncline, StaysPutWhenFrictionHolds) {
-  core::Simulation simulation = released_block(30.0, 35.0);
+TEST_P(BlockOnIncline, StaysPutWhenFrictionHolds) {
+  core::Simulation simulation = released_block(30.0, 35.0, GetParam());
   while (simulation.time() < 1.0) simulation.step();
   const auto& points = simulation.points();
   double largest = 0.0;
@@ -69,6 +74,9 @@ TEST(BlockOnIncline, StaysPutWhenFrictionHolds) {
   // move points by ~1e-5 m at most, and they have formed before t = 0).
   EXPECT_LT(largest, 0.01 * h);
 }
+
+INSTANTIATE_TEST_SUITE_P(FrictionNodes, BlockOnIncline, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "NormalReaction" : "WallLine"; });
 
 }  // namespace
 }  // namespace runout

@@ -1,0 +1,88 @@
+// Coulomb friction at a contact wall, on one column of nodes across the base (ghost j = -1, wall
+// node j = 0, first node inside j = 1), worked by hand. The real material alone has on them
+// masses 0.1, 1 and 2 and velocities (2, -0.5), (2, -1) and (2, -0.5); no force, so the momenta
+// are those after the step. The wall folds the ghost's image onto j = 1 (mass 2.1, momentum
+// (4.2, -0.95)), doubles the wall node with its normal momentum removed (mass 2, momentum (4, 0)),
+// and images j = 1 into the ghost. Velocities: j = 0 (2, 0); j = 1 and the ghost (2, -/+0.95/2.1).
+// The normal impulse each node's real material takes, m v_after,z - p_z:
+//   ghost 0.1 (0.95/2.1) + 0.05 = 2/21, wall node 0 + 1 = 1, j = 1 2 (-0.95/2.1) + 1 = 2/21,
+// 25/21 in all. With mu = 0.5 the tangential impulse is 12.5/21 either way; it is the node (or
+// nodes) it acts on that base.friction_nodes chooses.
+#include "core/boundary.hpp"
+
+#include <gtest/gtest.h>
+
+namespace runout {
+namespace {
+
+constexpr double mu = 0.5;
+constexpr int column = 2;
+
+struct BaseColumn {
+  core::GridGeometry geometry{.origin = Vec2::Zero(), .cell_size = 1.0, .n_cells_x = 4, .n_cells_z = 4};
+  core::Grid grid{geometry};
+  core::Boundaries boundaries;
+  const int ghost = geometry.node(column, -1), wall = geometry.node(column, 0), inside = geometry.node(column, 1);
+  const double masses[3] = {0.1, 1.0, 2.0};
+  const Vec2 velocities[3] = {Vec2(2.0, -0.5), Vec2(2.0, -1.0), Vec2(2.0, -0.5)};
+
+  explicit BaseColumn(bool friction_follows_reaction) {
+    domain::Wall base{.name = "base", .axis = 1, .position = 0.0, .material_side = +1,
+                      .kind = domain::WallKind::contact, .friction_coefficient = mu};
+    base.friction_follows_reaction = friction_follows_reaction;
+    boundaries = core::Boundaries({base}, geometry);
+    grid.reset();
+    grid.reset(core::NodeBox{-1, geometry.n_cells_x + 1, -1, geometry.n_cells_z + 1});  // the force array
+    const int nodes[3] = {ghost, wall, inside};
+    for (int k = 0; k < 3; ++k) {
+      grid.mass[nodes[k]] = masses[k];
+      grid.momentum[nodes[k]] = masses[k] * velocities[k];
+    }
+    const double dt = 1e-3;
+    boundaries.fold(grid, dt);
+    for (int node = 0; node < geometry.n_nodes(); ++node) {
+      grid.force[node] = grid.mass[node] > 0.0 ? Vec2((grid.momentum[node] + dt * grid.force[node]) / grid.mass[node])
+                                               : Vec2::Zero();
+    }
+    grid.velocities_from_force();
+    boundaries.apply_wall_velocities(grid, dt, false);
+  }
+
+  // The real material's tangential momentum lost: its masses before the wall at the velocities after.
+  double tangential_impulse() const {
+    const int nodes[3] = {ghost, wall, inside};
+    double lost = 0.0;
+    for (int k = 0; k < 3; ++k) lost += masses[k] * (velocities[k].x() - grid.velocity[nodes[k]].x());
+    return lost;
+  }
+};
+
+// Exact to round-off: every step above is a few additions and divisions of short decimals.
+constexpr double round_off = 1e-12;
+
+TEST(CoulombBase, WallLineStopsTheWallNodeAlone) {
+  const BaseColumn base(false);
+  // 12.5/21 on the real half of the wall node (mass 1): it slows by 12.5/21.
+  EXPECT_NEAR(base.grid.velocity[base.wall].x(), 2.0 - 12.5 / 21.0, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.inside].x(), 2.0, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.ghost].x(), 2.0, round_off);
+  EXPECT_NEAR(base.tangential_impulse(), mu * 25.0 / 21.0, round_off);
+}
+
+TEST(CoulombBase, NormalReactionSharesTheImpulseByNode) {
+  const BaseColumn base(true);
+  // The wall node took 21/25 of the normal impulse, so a tangential 0.5 (on mass 1); the node
+  // inside took 4/25 with its ghost, so 2/21 (on its folded mass 2.1), and the ghost keeps its
+  // image's tangential velocity.
+  EXPECT_NEAR(base.grid.velocity[base.wall].x(), 1.5, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.inside].x(), 2.0 - (2.0 / 21.0) / 2.1, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.ghost].x(), base.grid.velocity[base.inside].x(), round_off);
+  // The same Coulomb impulse in all, mu times the normal one.
+  EXPECT_NEAR(base.tangential_impulse(), mu * 25.0 / 21.0, round_off);
+  // The normal components are the wall's, whichever way the friction goes.
+  EXPECT_NEAR(base.grid.velocity[base.wall].y(), 0.0, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.inside].y(), -0.95 / 2.1, round_off);
+}
+
+}  // namespace
+}  // namespace runout
