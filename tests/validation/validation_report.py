@@ -360,7 +360,10 @@ def convergence(study, out, checks):
     """Error against run time: the cell-size series, observed order, extrapolated values."""
     series = {}
     out.append("\n### Convergence in the cell size (error against run time)\n")
-    for group, title in [("convergence", "Coulomb base"), ("convergence_weak_layer", "C2009's weak layer"),
+    for group, title in [("convergence", "Coulomb base"), ("convergence_phi_b20", "Coulomb base, phi_b = 20 deg"),
+                         ("convergence_phi_b25", "Coulomb base, phi_b = 25 deg"),
+                         ("convergence_phi_b40", "Coulomb base, phi_b = 40 deg"),
+                         ("convergence_weak_layer", "C2009's weak layer"),
                          ("convergence_weak_layer_fixed", "C2009's weak layer, 12.5 mm thick at every h")]:
         for label in series_labels(study, group):
             rows = convergence_series(study, group, label)
@@ -545,7 +548,8 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "x:", label=f"option {label}, a = 3.2")
     ax.set_xscale("log"); ax.set_yscale("log")
     ax.set_xlabel("CPU time of the run (s; wall x threads where the study did not time it)"); ax.set_ylabel("|delta_L - extrapolated| / extrapolated")
-    ax.legend(fontsize=7); ax.grid(True, which="both", alpha=0.3)
+    # Beside the axes: with a series for every convergence group inside them it hid the points.
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5)); ax.grid(True, which="both", alpha=0.3)
     save(fig, "error_vs_run_time.png")
     return written
 
