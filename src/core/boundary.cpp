@@ -213,26 +213,27 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
       push = std::max(0.0, push);
       total_push += push;
       if (!frictional) continue;
-      if (!state.wall.friction_follows_reaction) {
-        // Coulomb: the tangential impulse is at most mu times the normal one, given to the wall
-        // node, which holds the real material's share and its image's (half of its doubled mass each).
-        slow_down(grid.velocity[wall_node][tangent], mu * push, 0.5 * grid.mass[wall_node]);
-        continue;
+      // Coulomb: the tangential impulse is at most mu times the normal one, shared among the wall
+      // node and the nodes inside. On the wall's line (the default) the wall node takes it all; with
+      // friction_follows_reaction each node takes the share of the normal impulse it took (its
+      // positive part), a node inside together with its ghost image, whose real material moves
+      // with it (the image keeps the tangential velocity). The wall node holds the real material's
+      // share and its image's, half of its doubled mass each.
+      double share[GridGeometry::ghost + 1] = {1.0};
+      double shares = 1.0;
+      if (state.wall.friction_follows_reaction) {
+        shares = 0.0;
+        for (int k = 0; k <= GridGeometry::ghost; ++k) {
+          share[k] = normal_impulse(contact.nodes[GridGeometry::ghost + k]);
+          if (k > 0) share[k] += normal_impulse(contact.nodes[GridGeometry::ghost - k]);
+          share[k] = std::max(0.0, share[k]);
+          shares += share[k];
+        }
+        if (shares <= 0.0) continue;
       }
-      // The same impulse mu * push, shared among the nodes in proportion to the normal impulse each
-      // took (its positive part): the wall node's, and that of each node inside with its ghost
-      // image, whose real material moves with it (the image keeps the tangential velocity).
-      double share[GridGeometry::ghost + 1];
-      double shares = 0.0;
-      for (int k = 0; k <= GridGeometry::ghost; ++k) {
-        share[k] = normal_impulse(contact.nodes[GridGeometry::ghost + k]);
-        if (k > 0) share[k] += normal_impulse(contact.nodes[GridGeometry::ghost - k]);
-        share[k] = std::max(0.0, share[k]);
-        shares += share[k];
-      }
-      if (shares <= 0.0) continue;
       slow_down(grid.velocity[wall_node][tangent], mu * push * share[0] / shares, 0.5 * grid.mass[wall_node]);
       for (int k = 1; k <= GridGeometry::ghost; ++k) {
+        if (share[k] <= 0.0) continue;
         const int inside = contact.nodes[GridGeometry::ghost + k].node;
         const int ghost_node = contact.nodes[GridGeometry::ghost - k].node;
         const double before = grid.velocity[inside][tangent];
