@@ -134,6 +134,16 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
+// The flow met the far end of the domain, which stopped it: its runout is the domain's.
+std::string domain_end_warning(const metrics::Summary& s) {
+  std::ostringstream text;
+  text << std::setprecision(4) << "the flow reached the end of the domain (x = " << s.domain_end
+       << " m) at t = " << s.time_reached_domain_end
+       << " s, which then held it: L_fin and delta_L are bounded by the domain, not by the flow; "
+          "enlarge the domain (step.domain_length_m) and run again";
+  return text.str();
+}
+
 std::string summary_text(const metrics::Summary& s, double wall_time) {
   std::ostringstream text;
   text << std::setprecision(4);
@@ -149,6 +159,7 @@ std::string summary_text(const metrics::Summary& s, double wall_time) {
     text << "arrest: the front had not stopped by the end of the run\n";
   }
   text << "volume change " << 100.0 * s.volume_relative_change << " %, mass change " << s.mass_relative_change << "\n";
+  if (s.reached_domain_end()) text << "warning: " << domain_end_warning(s) << "\n";
   text << s.n_points << " points, " << s.n_cells << " cells, " << s.n_steps << " steps, " << std::setprecision(3)
        << wall_time << " s wall time; stopped: " << s.stop_reason << "\n";
   return text.str();

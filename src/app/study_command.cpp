@@ -217,7 +217,7 @@ std::string joined(const std::vector<std::string>& words, const std::string& sep
 
 // The columns of cases.csv taken from each case's metrics.json (dotted: nested keys).
 const std::vector<std::string> metric_columns = {
-    "aspect_ratio", "H_ini_m", "L_ini_m", "L_fin_m", "delta_L_m", "front_mass99_m", "H_fin_m", "H_fin_back_wall_m",
+    "aspect_ratio", "H_ini_m", "L_ini_m", "L_fin_m", "delta_L_m", "reached_domain_end", "front_mass99_m", "H_fin_m", "H_fin_back_wall_m",
     "t_fin_s", "t_c_s", "normalised.delta_L_over_L_ini", "normalised.H_fin_over_L_ini",
     "normalised.t_fin_over_sqrt_L_ini_over_g", "volume_relative_change", "mass_relative_change", "n_points", "n_cells",
     "n_steps", "cell_size_m", "end_time_s", "wall_time_s", "performance.threads"};
@@ -237,6 +237,22 @@ std::string metric_text(const nlohmann::json& metrics, const std::string& dotted
   }
   if (node->is_null()) return "";  // e.g. t_fin of a front that never stopped
   return node->dump();
+}
+
+// Whether a case's flow met the far end of its domain, which then bounded its runout (metrics.json;
+// false for runs from before 2026-12-21, which did not record it).
+bool reached_domain_end(const nlohmann::json& metrics) {
+  const auto found = metrics.find("reached_domain_end");
+  return found != metrics.end() && found->is_boolean() && found->get<bool>();
+}
+
+bool reached_domain_end(const fs::path& case_folder) {
+  try {
+    std::ifstream in(case_folder / "metrics.json");
+    return in && reached_domain_end(nlohmann::json::parse(in));
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 // OUT/cases.csv and OUT/cases.md from what the cases' folders hold now.
@@ -276,7 +292,8 @@ void write_tables(const fs::path& folder, const std::vector<PlannedCase>& cases)
     }
     csv << "," << cpu << "," << csv_field(joined(entry.overrides, ";")) << "\n";
     markdown << "| " << entry.study_case.id << " | " << status << " | " << metric_text(metrics, "aspect_ratio") << " | "
-             << metric_text(metrics, "delta_L_m") << " | " << metric_text(metrics, "H_fin_m") << " | "
+             << metric_text(metrics, "delta_L_m") << (reached_domain_end(metrics) ? " (the domain's end)" : "") << " | "
+             << metric_text(metrics, "H_fin_m") << " | "
              << metric_text(metrics, "t_fin_s") << " | " << metric_text(metrics, "volume_relative_change") << " | "
              << metric_text(metrics, "n_points") << " | " << metric_text(metrics, "n_steps") << " | "
              << metric_text(metrics, "wall_time_s") << " |\n";
@@ -366,6 +383,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     record_costs(case_folder, seconds, cpu_seconds() - cpu_start, ranks.rank(), state == CaseState::resumable);
     line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
          << std::setprecision(3) << seconds << " s";
+    if (reached_domain_end(case_folder)) line << "; the flow reached the end of its domain, which bounds its runout";
     std::cout << line.str() << "\n" << std::flush;
     // The tables so far (rank 0 sees the other ranks' finished cases too): progress to look at.
     if (ranks.rank() == 0) write_tables(folder, cases);

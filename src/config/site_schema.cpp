@@ -173,7 +173,8 @@ std::vector<SiteKey> make_site_keys() {
       "step.aspect_ratio"));
   keys.push_back(real<S>("step.domain_length_m", metre, closed(0, 1e5),
                          [](auto& s) -> auto& { return s.step.domain_length; },
-                         "Length of the flat base from the back wall; 0 = automatic."));
+                         "Length of the flat base from the back wall; 0 = automatic (L_ini + 2 height_m). A flow that "
+                         "reaches the far end is held there: the run says so (metrics.json reached_domain_end)."));
   keys.push_back(text<S>("step.material", [](auto& s) -> auto& { return s.step.material; },
                          "Material of the column: a name (searched, see above) or a path ending in .toml."));
   // [base]

@@ -1,6 +1,7 @@
 #include "domain/scene.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace runout::domain {
@@ -47,10 +48,13 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   // The gate and the back wall lie on grid lines (config::step_cell_size).
   const double h = config::step_cell_size(site);
   const double domain_length = step.domain_length > 0.0 ? step.domain_length : width + 2.0 * step.height;
-  if (domain_length < width + 2.0 * h) {
+  // The bound in the digits a user types: 0.2 + 2 * 0.05 is 0.30000000000000004, and 0.3 must pass.
+  const double shortest = width + 2.0 * h;
+  if (domain_length < shortest * (1.0 - 1e-12)) {
+    std::ostringstream bound;
+    bound << std::setprecision(6) << shortest;
     throw config::ConfigError(site.file, 0, "step.domain_length_m",
-                              "must leave at least two cells beyond the column (>= " +
-                                  std::to_string(width + 2.0 * h) + " m)");
+                              "must leave at least two cells beyond the column (>= " + bound.str() + " m)");
   }
   scene.grid.origin = Vec2::Zero();
   scene.grid.cell_size = h;

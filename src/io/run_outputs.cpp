@@ -287,6 +287,9 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("normalised", normalised)
       .set("front_mass99_m", s.front_mass99)
       .set("farthest_point_m", s.farthest_point)
+      .set("domain_end_m", s.domain_end)
+      .set("reached_domain_end", s.reached_domain_end())
+      .set("time_reached_domain_end_s", s.time_reached_domain_end)
       .set("mass_relative_change", s.mass_relative_change)
       .set("volume_relative_change", s.volume_relative_change)
       .set("deposit_area_relative_change", s.deposit_area_relative_change)
@@ -336,6 +339,11 @@ void RunOutputs::write_summary_figure(const core::Simulation& simulation, const 
   std::snprintf(line, sizeof line, "runout delta_L = %.3f m (delta_L/L_ini = %.3g)", summary.delta_L,
                 summary.delta_L / summary.L_ini);
   figure.text_lines.emplace_back(line);
+  if (summary.reached_domain_end()) {
+    std::snprintf(line, sizeof line, "bounded by the domain's end (x = %.3g m, reached at t = %.3g s)",
+                  summary.domain_end, summary.time_reached_domain_end);
+    figure.text_lines.emplace_back(line);
+  }
   std::snprintf(line, sizeof line, "H_fin = %.3f m (H_fin/L_ini = %.3g)", summary.H_fin, summary.H_fin / summary.L_ini);
   figure.text_lines.emplace_back(line);
   if (std::isfinite(summary.t_fin)) {

@@ -90,6 +90,13 @@ Summary Recorder::summary(const core::Simulation& simulation, const std::string&
   out.t_c = t_c_;
   out.front_mass99 = final_fronts.mass99;
   out.farthest_point = final_fronts.farthest;
+  out.domain_end = x_min_ + n_bins_ * bin_width_;
+  for (const auto& s : samples_) {
+    if (s.fronts.farthest >= out.domain_end - bin_width_) {
+      out.time_reached_domain_end = s.time;
+      break;
+    }
+  }
   double mass = 0.0, volume = 0.0;
   for (std::size_t p = 0; p < points.size(); ++p) {
     mass += points.mass[p];

@@ -1,6 +1,7 @@
 #pragma once
 // What a run reports over time and at its end (ARCHITECTURE.md, "What a run reports").
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,6 +39,12 @@ struct Summary {
   double t_fin = 0.0;                   // s, NaN when the front had not stopped by the end
   double t_c = 0.0;                     // s, sqrt(H_ini / g)
   double front_mass99 = 0.0, farthest_point = 0.0;  // m
+  // The far end of the domain in x (the grid's edge: the step collapse's end wall), m, and the first
+  // sample time at which a point's edge came within one cell of it (the end then acts on the flow,
+  // which it stops: L_fin and delta_L are the domain's, not the flow's), s; NaN when none did.
+  double domain_end = 0.0;
+  double time_reached_domain_end = std::numeric_limits<double>::quiet_NaN();
+  bool reached_domain_end() const { return std::isfinite(time_reached_domain_end); }
   double mass_relative_change = 0.0;
   double volume_relative_change = 0.0;  // sum of point volumes against the initial
   double deposit_area_relative_change = 0.0;  // area under the final surface against the initial

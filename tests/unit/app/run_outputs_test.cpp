@@ -266,6 +266,11 @@ TEST_F(TinyRun, MetricsAgreeWithTheSite) {
   // 0.05 s is a quarter of t_c; a collapsing column takes several t_c to stop (C2009 Table 1:
   // t_fin of about 3 t_c and more), so no arrest time can exist yet: NaN is written as null.
   EXPECT_TRUE(m["t_fin_s"].is_null()) << m["t_fin_s"];
+  // The far end of the domain is the end wall, 20 cells out. In 0.05 s no point gets near it: even
+  // at the free-fall speed from the top, sqrt(2 g H_ini) = 2.8 m/s, a point moves 0.14 m.
+  EXPECT_NEAR(m["domain_end_m"].get<double>(), cells_x * cell_size, 1e-12);
+  EXPECT_FALSE(m["reached_domain_end"].get<bool>());
+  EXPECT_TRUE(m["time_reached_domain_end_s"].is_null()) << m["time_reached_domain_end_s"];
   EXPECT_GT(m["wall_time_s"].get<double>(), 0.0);
   const json& provenance = m["provenance"];
   EXPECT_EQ(provenance["runout_version"].get<std::string>().rfind("0.", 0), 0u);  // project(runout VERSION 0.x)
@@ -543,6 +548,33 @@ TEST_F(TinyRun, EveryOutputNamesTheConfigHash) {
   EXPECT_EQ(changed.exit_status, 0);
   EXPECT_NE(changed.out.find("config hash "), std::string::npos);
   EXPECT_EQ(changed.out.find("config hash " + hash), std::string::npos) << changed.out;
+}
+
+// A domain too short for the flow: the end wall two cells beyond the column (0.3 m, the shortest
+// step.domain_length_m allows). The run still finishes, and says in metrics.json, run.log and its
+// summary that the end held the flow. The reference is geometry: the end acts once a point's edge
+// is within one cell of it, at x >= 0.25 m, 0.05 m beyond the gate; in 0.3 s (1.5 t_c) the foot of a
+// collapsing column spreads much farther than that (C2009's fronts move about L_ini in the first
+// t_c; here L_ini = 0.2 m).
+TEST(ShortDomain, TheRunSaysTheEndHeldTheFlow) {
+  ScratchFolder scratch("short_domain");
+  const fs::path out = scratch.path() / "out";
+  const ProcessResult result = run_runout({"run", test_data("sites/tiny_step").string(), "-o", out.string(), "--set",
+                                           "step.domain_length_m=0.3", "--set", "solver.end_time_s=0.3"},
+                                          scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const json m = json::parse(read_whole_file(out / "metrics.json"));
+  const double domain_end = width + 2.0 * cell_size;
+  EXPECT_NEAR(m["domain_end_m"].get<double>(), domain_end, 1e-12);
+  EXPECT_TRUE(m["reached_domain_end"].get<bool>());
+  const double reached = m["time_reached_domain_end_s"].get<double>();
+  EXPECT_GT(reached, 0.0);
+  EXPECT_LE(reached, m["end_time_s"].get<double>());
+  // The front cannot pass the wall that holds it.
+  EXPECT_LE(m["L_fin_m"].get<double>(), domain_end + 1e-12);
+  const std::string warning = "the flow reached the end of the domain";
+  EXPECT_NE(result.out.find(warning), std::string::npos) << result.out;
+  EXPECT_NE(read_whole_file(out / "run.log").find(warning), std::string::npos);
 }
 
 }  // namespace
