@@ -121,6 +121,16 @@ def arrest_time(times, front, advance, window):
     return times[first_still]
 
 
+def bounded(row):
+    """The case's flow reached the end of its domain, which then held it: its dL is the domain's
+    (metrics.json reached_domain_end; empty for runs from before 2026-12-21, which did not record it)."""
+    return row.get("reached_domain_end") == "true"
+
+
+def dl_text(row, digits=3):
+    return fmt(number(row["delta_L_m"]), digits) + (" (held by the domain's end)" if bounded(row) else "")
+
+
 class Study:
     def __init__(self, folder):
         self.folder = folder
@@ -184,6 +194,7 @@ def table1(study, reference, out):
                 "Lube2005_t_fin": lube_duration(a), "volume_change": number(case["volume_relative_change"]),
                 "cell_size_m": number(case["cell_size_m"]), "n_points": case["n_points"], "cpu_time_s": number(case["cpu_time_s"]),
             }
+            row["bounded_by_domain_end"] = bounded(case)
             rows.append(row)
         table_rows += rows
         missing = study.missing(group)
@@ -195,7 +206,8 @@ def table1(study, reference, out):
         out.append("| row | a | phi_b | dL/L | C2009 | diff | Lube law | H_fin/L | C2009 | diff | t_fin/sqrt(L/g) | C2009 | diff | Lube law | volume change |")
         out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
-            out.append(f"| {r['row']} | {fmt(r['aspect_ratio'])} | {r['phi_b_deg']} | {fmt(r['delta_L_over_L'])} | {fmt(r['C2009_delta_L_over_L'])} | "
+            held = " (held by the domain's end)" if r["bounded_by_domain_end"] else ""
+            out.append(f"| {r['row']} | {fmt(r['aspect_ratio'])} | {r['phi_b_deg']} | {fmt(r['delta_L_over_L'])}{held} | {fmt(r['C2009_delta_L_over_L'])} | "
                        f"{pct(r['delta_L_diff'])} | {fmt(r['Lube2005_delta_L_over_L'])} | {fmt(r['H_fin_over_L'])} | {fmt(r['C2009_H_fin_over_L'])} | "
                        f"{pct(r['H_fin_diff'])} | {fmt(r['t_fin_over_sqrt_L_g'])} | {fmt(r['C2009_t_fin_over_sqrt_L_g'])} | {pct(r['t_fin_diff'])} | "
                        f"{fmt(r['Lube2005_t_fin'])} | {pct(r['volume_change'], 2)} |")
@@ -394,13 +406,16 @@ def convergence(study, out, checks):
             out.append("| h (m) | points | dL (m) | error of dL | 99 %-mass front - L_ini (m) | H_fin (m) | volume change | steps | CPU time (s) | wall time (s) |")
             out.append("|---|---|---|---|---|---|---|---|---|---|")
             for r, f, b in zip(rows, fs, bulk):
-                out.append(f"| {fmt(number(r['cell_size_m']), 4)} | {r['n_points']} | {fmt(f, 4)} | {pct(rel(f, reference))} | "
+                out.append(f"| {fmt(number(r['cell_size_m']), 4)} | {r['n_points']} | {dl_text(r, 4)} | {pct(rel(f, reference))} | "
                            f"{fmt(b, 4)} | {fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | "
                            f"{r['n_steps']} | {fmt(number(r['cpu_time_s']))} | {fmt(number(r['wall_time_s']))} |")
             if len(fs) >= 2:
                 change = finest_change(fs)
+                # A runout the domain's end held is no measure of convergence: the check cannot pass on it.
+                held = any(bounded(r) for r in rows[-2:])
                 checks.append((title, f"dL change between the two finest sizes, a = {label[1:]} (h = {fmt(hs[-2])}, {fmt(hs[-1])} m)",
-                               pct(change), "< 3 %", change < 0.03 and len(fs) >= 4))
+                               pct(change) + (" (held by the domain's end)" if held else ""), "< 3 %",
+                               change < 0.03 and len(fs) >= 4 and not held))
                 bulk_change = finest_change(bulk)
                 checks.append((title, f"99 %-mass front - L_ini, change between the two finest sizes, a = {label[1:]}",
                                pct(bulk_change), "(reported)", None))
@@ -578,6 +593,10 @@ def main():
     summary = ["## Checks (issue 6)", "", "| part | check | measured | tolerance | passes |", "|---|---|---|---|---|"]
     for part, what, measured, tolerance, ok in checks:
         summary.append(f"| {part} | {what} | {measured} | {tolerance} | {'-' if ok is None else ('yes' if ok else '**no**')} |")
+    held = sorted(c for c, r in study.cases.items() if r["status"] == "finished" and bounded(r))
+    if held:
+        summary += ["", f"{len(held)} cases ran into the end of their domain, which then held the flow (their dL is the "
+                    "domain's; cases.csv reached_domain_end): " + ", ".join(held) + "."]
     if study.t_fin_recomputed:
         summary += ["", f"t_fin of {len(study.t_fin_recomputed)} cases recomputed from their timeseries.csv by the "
                     "rate rule (their runs recorded it by the earlier total-advance rule; see arrest_time above).",
