@@ -99,6 +99,34 @@ TEST(Study, EveryCaseEqualsItsOwnRunAndASecondCallKeepsThem) {
   EXPECT_TRUE(snapshot(scratch / "out") == before) << "a second call changed files";
 }
 
+// A case whose flow runs into the end of its domain (the end wall 0.1 m beyond the gate; see
+// run_outputs_test.cpp, ShortDomain) beside one that does not: the study's log, cases.csv and
+// cases.md tell them apart.
+TEST(Study, SaysWhichCasesTheDomainsEndHeld) {
+  ScratchFolder scratch("study_domain_end");
+  write_whole_file(scratch / "tiny.toml",
+                   "[study]\nname = \"tiny\"\nsite = \"" + test_data("sites/tiny_step").string() + "\"\n\n"
+                   "[[group]]\nname = \"domain\"\nset = [\"output.vtk=false\", \"solver.end_time_s=0.3\"]\n"
+                   "labels = [\"short\", \"long\"]\n[group.zip]\n\"step.domain_length_m\" = [0.3, 1.0]\n");
+  const auto result = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string()}, scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const std::string held = "the flow reached the end of its domain";
+  const auto line_of = [&](const std::string& text, const std::string& start) {
+    const auto at = text.find(start);
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
+  };
+  EXPECT_NE(line_of(result.out, "domain_short:").find(held), std::string::npos) << result.out;
+  EXPECT_EQ(line_of(result.out, "domain_long:").find(held), std::string::npos) << result.out;
+  const auto lines = csv_lines(scratch / "out" / "cases.csv");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_NE(lines[0].find(",reached_domain_end,"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find(",true,"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find(",false,"), std::string::npos) << lines[2];
+  const std::string markdown = read_whole_file(scratch / "out" / "cases.md");
+  EXPECT_NE(line_of(markdown, "| domain_short |").find("(the domain's end)"), std::string::npos) << markdown;
+  EXPECT_EQ(line_of(markdown, "| domain_long |").find("(the domain's end)"), std::string::npos) << markdown;
+}
+
 TEST(Study, AnInterruptedStudyResumesToTheSameNumbers) {
   ScratchFolder scratch("study_resume");
   write_whole_file(scratch / "tiny.toml", study_text());
