@@ -121,6 +121,9 @@ def arrest_time(times, front, advance, window):
     return times[first_still]
 
 
+HELD = " (held by the domain's end)"
+
+
 def bounded(row):
     """The case's flow reached the end of its domain, which then held it: its dL is the domain's
     (metrics.json reached_domain_end; empty for runs from before 2026-12-21, which did not record it)."""
@@ -128,7 +131,7 @@ def bounded(row):
 
 
 def dl_text(row, digits=3):
-    return fmt(number(row["delta_L_m"]), digits) + (" (held by the domain's end)" if bounded(row) else "")
+    return fmt(number(row["delta_L_m"]), digits) + (HELD if bounded(row) else "")
 
 
 class Study:
@@ -206,7 +209,7 @@ def table1(study, reference, out):
         out.append("| row | a | phi_b | dL/L | C2009 | diff | Lube law | H_fin/L | C2009 | diff | t_fin/sqrt(L/g) | C2009 | diff | Lube law | volume change |")
         out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
-            held = " (held by the domain's end)" if r["bounded_by_domain_end"] else ""
+            held = HELD if r["bounded_by_domain_end"] else ""
             out.append(f"| {r['row']} | {fmt(r['aspect_ratio'])} | {r['phi_b_deg']} | {fmt(r['delta_L_over_L'])}{held} | {fmt(r['C2009_delta_L_over_L'])} | "
                        f"{pct(r['delta_L_diff'])} | {fmt(r['Lube2005_delta_L_over_L'])} | {fmt(r['H_fin_over_L'])} | {fmt(r['C2009_H_fin_over_L'])} | "
                        f"{pct(r['H_fin_diff'])} | {fmt(r['t_fin_over_sqrt_L_g'])} | {fmt(r['C2009_t_fin_over_sqrt_L_g'])} | {pct(r['t_fin_diff'])} | "
@@ -414,7 +417,7 @@ def convergence(study, out, checks):
                 # A runout the domain's end held is no measure of convergence: the check cannot pass on it.
                 held = any(bounded(r) for r in rows[-2:])
                 checks.append((title, f"dL change between the two finest sizes, a = {label[1:]} (h = {fmt(hs[-2])}, {fmt(hs[-1])} m)",
-                               pct(change) + (" (held by the domain's end)" if held else ""), "< 3 %",
+                               pct(change) + (HELD if held else ""), "< 3 %",
                                change < 0.03 and len(fs) >= 4 and not held))
                 bulk_change = finest_change(bulk)
                 checks.append((title, f"99 %-mass front - L_ini, change between the two finest sizes, a = {label[1:]}",
