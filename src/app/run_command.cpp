@@ -144,6 +144,18 @@ std::string domain_end_warning(const metrics::Summary& s) {
   return text.str();
 }
 
+// The points lie in lines with empty cells between them: the deposit's surface encloses less than
+// their volume, and H_fin and delta_L depend on the number of points a cell.
+std::string points_in_lines_warning(const metrics::Summary& s) {
+  std::ostringstream text;
+  text << std::setprecision(3) << "the deposit's area is " << 100.0 * s.area_shortfall()
+       << " % of the initial area short of the points' volume: the points lie in lines with empty cells "
+          "between them, where the flow stretched the material several-fold, and H_fin and delta_L depend on "
+          "the points a cell (docs/validation.md, \"Points in lines\"); run again with more "
+          "(grid.points_per_cell) and compare";
+  return text.str();
+}
+
 std::string summary_text(const metrics::Summary& s, double wall_time) {
   std::ostringstream text;
   text << std::setprecision(4);
@@ -160,6 +172,7 @@ std::string summary_text(const metrics::Summary& s, double wall_time) {
   }
   text << "volume change " << 100.0 * s.volume_relative_change << " %, mass change " << s.mass_relative_change << "\n";
   if (s.reached_domain_end()) text << "warning: " << domain_end_warning(s) << "\n";
+  if (s.points_in_lines()) text << "warning: " << points_in_lines_warning(s) << "\n";
   text << s.n_points << " points, " << s.n_cells << " cells, " << s.n_steps << " steps, " << std::setprecision(3)
        << wall_time << " s wall time; stopped: " << s.stop_reason << "\n";
   return text.str();

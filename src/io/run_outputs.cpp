@@ -354,6 +354,10 @@ void RunOutputs::write_summary_figure(const core::Simulation& simulation, const 
   figure.text_lines.emplace_back(line);
   std::snprintf(line, sizeof line, "volume change %.2f %%", 100.0 * summary.volume_relative_change);
   figure.text_lines.emplace_back(line);
+  if (summary.points_in_lines()) {
+    std::snprintf(line, sizeof line, "points in lines: deposit area %.3g %% short of the volume", 100.0 * summary.area_shortfall());
+    figure.text_lines.emplace_back(line);
+  }
   std::snprintf(line, sizeof line, "%ld points, h = %.4g m, %ld steps", summary.n_points, scene.grid.cell_size,
                 summary.n_steps);
   figure.text_lines.emplace_back(line);

@@ -577,5 +577,35 @@ TEST(ShortDomain, TheRunSaysTheEndHeldTheFlow) {
   EXPECT_NE(read_whole_file(out / "run.log").find(warning), std::string::npos);
 }
 
+// A tall column (a = 10, H_ini = 1 m) at a coarse 25 mm. Its upper material is shortened several
+// times along its vertical lines and stretched across them; with 2 x 2 points a cell the points
+// then lie in lines with empty cells between them (docs/validation.md, "Points in lines": the
+// same case in the study's convergence group leaves the deposit's area 11.6 % below its initial
+// area while the volume grows 0.3 %). A run says so exactly when the area falls short of the
+// volume by more than 5 % of the initial area, in its summary and run.log. With 3 x 3 points the
+// lines close: the reference is geometry, that points which tile the deposit lie under its
+// surface, so the area under the surface (the points' tops, binned by cell) is at least their
+// volume; 1 % of slack for the bins' staircase at the surface's slopes.
+TEST(TallColumn, TheRunSaysWhenItsPointsLieInLines) {
+  ScratchFolder scratch("tall_column");
+  for (const int n : {2, 3}) {
+    const fs::path out = scratch.path() / ("ppc" + std::to_string(n));
+    const ProcessResult result = run_runout(
+        {"run", test_data("sites/tiny_step").string(), "-o", out.string(), "--set", "step.height_m=1.0", "--set",
+         "step.aspect_ratio=10", "--set", "grid.cell_size_m=0.025", "--set", "step.domain_length_m=0", "--set",
+         "solver.end_time_s=3.0", "--set", "output.vtk=false", "--set", "output.frame_interval_s=0.5", "--set",
+         "grid.points_per_cell=" + std::to_string(n)},
+        scratch.path());
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const json m = json::parse(read_whole_file(out / "metrics.json"));
+    const double shortfall = m["volume_relative_change"].get<double>() - m["deposit_area_relative_change"].get<double>();
+    const std::string warning = "the points lie in lines with empty cells between them";
+    const bool warned = result.out.find(warning) != std::string::npos;
+    EXPECT_EQ(warned, shortfall > 0.05) << "points a cell " << n << ", shortfall " << shortfall << "\n" << result.out;
+    EXPECT_EQ(read_whole_file(out / "run.log").find(warning) != std::string::npos, warned);
+    if (n == 3) EXPECT_LT(shortfall, 0.01) << result.out;
+  }
+}
+
 }  // namespace
 }  // namespace runout::app
