@@ -14,26 +14,14 @@ the runout, it tells whether refining the grid changes how the flow meets the ba
 (docs/validation.md, "How the flow meets the base"). Needs Debian's python3-vtk9.
 """
 import os
-import re
 import sys
 
 import numpy as np
-import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
+from run_frames import grid_frame
+
 HEIGHTS_M = [0.0, 0.00625, 0.0125, 0.025, 0.05]
-
-
-def grid_frame(case, time_s):
-    with open(os.path.join(case, "run.pvd")) as f:
-        listed = re.findall(r'timestep="([^"]+)"[^>]*file="(frames/grid_\d+\.vti)"', f.read())
-    if not listed:
-        raise SystemExit(f"{case}: run.pvd lists no grid frames (run with output.vtk = true)")
-    t, name = min(((float(t), name) for t, name in listed), key=lambda frame: abs(frame[0] - time_s))
-    reader = vtk.vtkXMLImageDataReader()
-    reader.SetFileName(os.path.join(case, name))
-    reader.Update()
-    return t, reader.GetOutput()
 
 
 def column(grid, x_m):

@@ -17,32 +17,12 @@ Needs Debian's python3-vtk9.
 import json
 import math
 import os
-import re
 import sys
 
 import numpy as np
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
 
-from basal_velocity import column, grid_frame
-
-
-def point_frames(case):
-    with open(os.path.join(case, "run.pvd")) as f:
-        listed = re.findall(r'timestep="([^"]+)"[^>]*file="(frames/points_\d+\.vtp)"', f.read())
-    if not listed:
-        raise SystemExit(f"{case}: run.pvd lists no point frames")
-    return [(float(t), name) for t, name in listed]
-
-
-def read_points(case, name):
-    reader = vtk.vtkXMLPolyDataReader()
-    reader.SetFileName(os.path.join(case, name))
-    reader.Update()
-    data = reader.GetOutput()
-    fields = data.GetPointData()
-    arrays = {fields.GetArrayName(i): vtk_to_numpy(fields.GetArray(i)) for i in range(fields.GetNumberOfArrays())}
-    return vtk_to_numpy(data.GetPoints().GetData()), arrays
+from basal_velocity import column
+from run_frames import grid_frame, listed_frames, read_points
 
 
 def main(argv):
@@ -53,7 +33,7 @@ def main(argv):
     with open(os.path.join(case, "metrics.json")) as f:
         height = json.load(f)["H_ini_m"]
     stop_speed = 0.01 * math.sqrt(9.81 * height)
-    frames = point_frames(case)
+    frames = listed_frames(case, "points")
     start, start_fields = read_points(case, frames[0][1])
     start_row = {int(i): k for k, i in enumerate(start_fields["id"])}
     print(f"{case}: stop speed {stop_speed:.4f} m/s")

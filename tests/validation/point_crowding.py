@@ -27,32 +27,18 @@ lines". Needs Debian's python3-vtk9 (and python3-matplotlib for --plot).
 """
 import json
 import os
-import re
 import sys
 
 import numpy as np
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+
+from run_frames import listed_frames, read_points
 
 SQUARES_IN_CELLS = (1, 2, 4)
 
 
-def frames(case):
-    with open(os.path.join(case, "run.pvd")) as f:
-        listed = re.findall(r'timestep="([^"]+)"[^>]*file="(frames/points_\d+\.vtp)"', f.read())
-    if not listed:
-        raise SystemExit(f"{case}: run.pvd lists no point frames")
-    return [(float(t), name) for t, name in listed]
-
-
 def read_frame(case, name):
-    reader = vtk.vtkXMLPolyDataReader()
-    reader.SetFileName(os.path.join(case, name))
-    reader.Update()
-    data = reader.GetOutput()
-    fields = data.GetPointData()
-    return (vtk_to_numpy(data.GetPoints().GetData()), vtk_to_numpy(fields.GetArray("volume")),
-            vtk_to_numpy(fields.GetArray("id")))
+    x, fields = read_points(case, name)
+    return x, fields["volume"], fields["id"]
 
 
 def excess_share(x, volume, square):
@@ -74,7 +60,7 @@ def report(case):
     h = metrics["cell_size_m"]
     print(f"{case}: h = {h:.5g} m")
     print("t (s) | " + " | ".join(f"volume beyond its square of {k} h" for k in SQUARES_IN_CELLS))
-    for t, name in frames(case):
+    for t, name in listed_frames(case, "points"):
         x, volume, _ = read_frame(case, name)
         print(f"{t:.3f} | " + " | ".join(f"{100 * excess_share(x, volume, k * h):.1f} %" for k in SQUARES_IN_CELLS))
     print(f"volume change {100 * metrics['volume_relative_change']:+.2f} %, "
@@ -89,7 +75,7 @@ def plot(window, out, cases):
     figure, axes = plt.subplots(1, len(cases), figsize=(5 * len(cases), 5 * z1 / (x1 - x0) + 0.8), squeeze=False)
     for ax, case in zip(axes[0], cases):
         h = metrics_of(case)["cell_size_m"]
-        t, name = frames(case)[-1]
+        t, name = listed_frames(case, "points")[-1]
         x, _, ids = read_frame(case, name)
         inside = (x[:, 0] >= x0) & (x[:, 0] <= x1) & (x[:, 2] <= z1)
         for line in np.arange(0.0, x1 + h, h):
