@@ -14,15 +14,13 @@ the base in the column nearest it, from the grid frame of the same time (a `runo
 both every output.frame_interval_s). Used in docs/validation.md, "A sheet ahead of the front".
 Needs Debian's python3-vtk9.
 """
-import json
 import math
-import os
 import sys
 
 import numpy as np
 
 from basal_velocity import column
-from run_frames import grid_frame, listed_frames, read_points
+from run_frames import grid_frame, listed_frames, metrics_of, read_points
 
 
 def main(argv):
@@ -30,8 +28,7 @@ def main(argv):
         raise SystemExit(__doc__)
     case = argv[0]
     from_time = float(argv[1]) if len(argv) > 1 else 0.5
-    with open(os.path.join(case, "metrics.json")) as f:
-        height = json.load(f)["H_ini_m"]
+    height = metrics_of(case)["H_ini_m"]
     stop_speed = 0.01 * math.sqrt(9.81 * height)
     frames = listed_frames(case, "points")
     start, start_fields = read_points(case, frames[0][1])

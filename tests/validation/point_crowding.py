@@ -25,13 +25,12 @@ points coloured by their number (so a line of points of one colour was one colum
 over the grid's cells, into OUT.png (cases side by side). Used in docs/validation.md, "Points in
 lines". Needs Debian's python3-vtk9 (and python3-matplotlib for --plot).
 """
-import json
 import os
 import sys
 
 import numpy as np
 
-from run_frames import listed_frames, read_points
+from run_frames import listed_frames, metrics_of, read_points
 
 SQUARES_IN_CELLS = (1, 2, 4)
 
@@ -48,11 +47,6 @@ def excess_share(x, volume, square):
     _, inverse = np.unique((ix - ix.min()) * (iz.max() - iz.min() + 1) + (iz - iz.min()), return_inverse=True)
     per_square = np.bincount(inverse, weights=volume)
     return np.maximum(0.0, per_square - square * square).sum() / volume.sum()
-
-
-def metrics_of(case):
-    with open(os.path.join(case, "metrics.json")) as f:
-        return json.load(f)
 
 
 def report(case):
@@ -74,7 +68,8 @@ def plot(window, out, cases):
     x0, x1, z1 = window
     figure, axes = plt.subplots(1, len(cases), figsize=(5 * len(cases), 5 * z1 / (x1 - x0) + 0.8), squeeze=False)
     for ax, case in zip(axes[0], cases):
-        h = metrics_of(case)["cell_size_m"]
+        metrics = metrics_of(case)
+        h = metrics["cell_size_m"]
         t, name = listed_frames(case, "points")[-1]
         x, _, ids = read_frame(case, name)
         inside = (x[:, 0] >= x0) & (x[:, 0] <= x1) & (x[:, 2] <= z1)
@@ -88,7 +83,7 @@ def plot(window, out, cases):
         ax.set_aspect("equal")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("z (m)")
-        ax.set_title(f"{os.path.normpath(case)}, {metrics_of(case)['n_points']} points, t = {t:.2f} s", fontsize=9)
+        ax.set_title(f"{os.path.normpath(case)}, {metrics['n_points']} points, t = {t:.2f} s", fontsize=9)
     figure.tight_layout()
     figure.savefig(out, dpi=90)
 

@@ -1,5 +1,6 @@
 """Reading a run's VTK frames (OUT/run.pvd and frames/) with VTK's own readers, for the scripts
 beside this one. Needs Debian's python3-vtk9."""
+import json
 import os
 import re
 
@@ -36,3 +37,9 @@ def grid_frame(case, time_s):
     reader.SetFileName(os.path.join(case, name))
     reader.Update()
     return t, reader.GetOutput()
+
+
+def metrics_of(case):
+    """The run's metrics.json, as a dict."""
+    with open(os.path.join(case, "metrics.json")) as f:
+        return json.load(f)
