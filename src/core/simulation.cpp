@@ -48,9 +48,11 @@ double vertical_extent_above(const geometry::Polygon& polygon, double x, double 
   return extent;
 }
 
+// Names a point by its seeding number, the `id` field of the frames (the arrays are reordered for
+// locality, so an array position names no point a user can find).
 std::string describe_point(const Points& points, std::size_t p, const std::vector<domain::Material>& materials) {
   std::ostringstream text;
-  text << "point " << p << " (material '" << materials[points.material[p]].name << "', at x = " << points.x[p].x()
+  text << "point " << points.id[p] << " (the frames' id; material '" << materials[points.material[p]].name << "', at x = " << points.x[p].x()
        << " m, z = " << points.x[p].y() << " m)";
   return text.str();
 }

@@ -12,6 +12,7 @@
 // (the highest grid mode needs dt < ~h / c_p; at h / c_p the column still survives, failed_run_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <regex>
@@ -62,9 +63,9 @@ TEST(UnstableRun, AForcedStepTenTimesTheAutomaticOneIsStoppedByAGuard) {
   const std::regex what(
       "a non-finite value|energy is being created|would leave the grid|inverted in one step|the time step fell");
   EXPECT_TRUE(std::regex_search(result.err, what)) << result.err;
-  // Where and when: a point, its material, its position and the time.
+  // Where and when: a point by its id in the frames, its material, its position and the time.
   const std::regex where(
-      R"(point [0-9]+ \(material 'granular_phi30[^']*', at x = [-+0-9.e]+ m, z = [-+0-9.e]+ m\))");
+      R"(point [0-9]+ \(the frames' id; material 'granular_phi30[^']*', at x = [-+0-9.e]+ m, z = [-+0-9.e]+ m\))");
   EXPECT_TRUE(std::regex_search(result.err, where)) << result.err;
   std::smatch when;
   ASSERT_TRUE(std::regex_search(result.err, when, std::regex(R"(at t = ([-+0-9.e]+) s)"))) << result.err;
@@ -101,6 +102,18 @@ TEST(UnstableRun, TheFailedRunsCheckpointHoldsTheLastGoodState) {
         << "point " << p << " at " << x.transpose();
     ASSERT_TRUE(std::isfinite(state.points.v[p].x()) && std::isfinite(state.points.v[p].y())) << "point " << p;
   }
+  // The message names the point by its seeding number (the frames' `id`), not by its place in the
+  // reordered arrays: the point with that id is where the message says, to the 6 digits printed.
+  std::smatch named;
+  ASSERT_TRUE(std::regex_search(result.err, named,
+                                std::regex(R"(point ([0-9]+) \(the frames' id; [^)]*at x = ([-+0-9.e]+) m, z = ([-+0-9.e]+) m\))")))
+      << result.err;
+  const auto id = std::stoi(named[1].str());
+  const auto found = std::find(state.points.id.begin(), state.points.id.end(), id);
+  ASSERT_NE(found, state.points.id.end()) << "no point has id " << id;
+  const Vec2& named_x = state.points.x[static_cast<std::size_t>(found - state.points.id.begin())];
+  EXPECT_NEAR(named_x.x(), std::stod(named[2].str()), 1e-5 * std::max(1.0, std::abs(named_x.x())));
+  EXPECT_NEAR(named_x.y(), std::stod(named[3].str()), 1e-5 * std::max(1.0, std::abs(named_x.y())));
 }
 
 // The automatic step through the fastest phase of tiny_step's collapse (0.3 s = 1.5 t_c, t_c =
