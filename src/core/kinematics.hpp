@@ -1,8 +1,9 @@
 #pragma once
 // Incremental kinematics of the objective stress update (Crosta et al. 2009, eqs. 6-8):
 // the step's deformation gradient DF = I + dt grad(v) is split as DF = DR DU; the stress is turned
-// with the material by DR (eq. 6), the strain increment is DU - I (eq. 7), and the material model
-// takes it from there (eq. 8 on). Plane strain: 2x2 in-plane tensors, yy along for the ride.
+// with the material by DR (eq. 6), the strain increment is ln DU (eq. 7 has DU - I, the same to
+// first order; docs/theory.md says why the logarithm), and the material model takes it from there
+// (eq. 8 on). Plane strain: 2x2 in-plane tensors, yy along for the ride.
 #include "material/tensor.hpp"
 
 namespace runout {
@@ -19,9 +20,12 @@ PolarDecomposition polar_decompose(const Mat2& F);
 // R s R^T of the in-plane block; yy is normal to the plane of rotation and unchanged.
 Sym3 rotate(const Sym3& s, const Mat2& R);
 
+// ln U of a symmetric positive definite U, in closed form: tr(ln U) = ln det U exactly.
+Mat2 logarithm_of_stretch(const Mat2& U);
+
 struct ObjectiveIncrement {
   Mat2 rotation;  // DR: turn the stress of the last step by it before the update
-  Sym3 d_eps;     // DU - I, tensor shear, yy = 0 (plane strain)
+  Sym3 d_eps;     // ln DU (Hencky), tensor shear, yy = 0 (plane strain): tr = ln det DF
 };
 ObjectiveIncrement objective_increment(const Mat2& dF);
 

@@ -1,8 +1,10 @@
 // Incremental kinematics of the objective stress update: closed-form polar decomposition, the
-// in-plane rotation of a stress, the increment DU - I and F-bar.
+// in-plane rotation of a stress, the increment ln DU and F-bar.
 #include "core/kinematics.hpp"
 
 #include <gtest/gtest.h>
+
+#include "material/material.hpp"
 
 #include <Eigen/LU>  // determinant()
 
@@ -40,15 +42,20 @@ TEST(Kinematics, PolarDecompositionRecoversAKnownRotationAndStretch) {
 }
 
 TEST(Kinematics, SimpleShearHasTheKnownStretch) {
-  // F = [1 g; 0 1]: tan(theta) = -g / 2 and U = [2 g; g 2 + g^2] / sqrt(4 + g^2).
+  // F = [1 g; 0 1]: tan(theta) = -g / 2 and U = [2 g; g 2 + g^2] / sqrt(4 + g^2), whose
+  // eigenvalues are sqrt(1 + g^2/4) +- g/2 = exp(+-asinh(g/2)) (mean root/2, half-difference g/2).
+  // So ln U = (asinh(g/2) / (g/2)) (U - (root/2) I): xx = -g asinh(g/2) / root, zz = +g asinh(g/2)
+  // / root, xz = 2 asinh(g/2) / root, trace 0 = ln det F. (DU - I has trace root - 2 = g^2/4 + ...,
+  // a dilation that simple shear does not have.)
   const double g = 0.4;
   Mat2 f;
   f << 1.0, g, 0.0, 1.0;
   const double root = std::sqrt(4.0 + g * g);
+  const double a = std::asinh(0.5 * g);
   const ObjectiveIncrement increment = objective_increment(f);
-  EXPECT_NEAR(increment.d_eps.xx, 2.0 / root - 1.0, 1e-15);
-  EXPECT_NEAR(increment.d_eps.zz, (2.0 + g * g) / root - 1.0, 1e-15);
-  EXPECT_NEAR(increment.d_eps.xz, g / root, 1e-15);
+  EXPECT_NEAR(increment.d_eps.xx, -g * a / root, 1e-15);
+  EXPECT_NEAR(increment.d_eps.zz, g * a / root, 1e-15);
+  EXPECT_NEAR(increment.d_eps.xz, 2.0 * a / root, 1e-15);
   EXPECT_EQ(increment.d_eps.yy, 0.0);
   EXPECT_NEAR(std::atan2(increment.rotation(1, 0), increment.rotation(0, 0)), std::atan(-g / 2.0), 1e-15);
 }
@@ -75,14 +82,81 @@ TEST(Kinematics, RigidRotationGivesNoStrainAndTurnsTheStress) {
 }
 
 TEST(Kinematics, StretchIncrementIsTheStrain) {
-  // dF = R diag(1 + a, 1 + b): d_eps = (a, b, 0), whatever R.
+  // dF = R diag(1 + a, 1 + b): d_eps = (ln(1 + a), ln(1 + b), 0), whatever R (to the rounding of
+  // the polar decomposition, 1e-15). Without the rotation a strain of 1e-10 keeps its digits: the
+  // logarithm is taken by log1p, to 1e-25.
   Mat2 stretch = Mat2::Zero();
   stretch(0, 0) = 1.0 + 2e-3;
   stretch(1, 1) = 1.0 - 5e-3;
   const ObjectiveIncrement increment = objective_increment(rotation_by(-1.1) * stretch);
-  EXPECT_NEAR(increment.d_eps.xx, 2e-3, 1e-15);
-  EXPECT_NEAR(increment.d_eps.zz, -5e-3, 1e-15);
+  EXPECT_NEAR(increment.d_eps.xx, std::log1p(2e-3), 1e-15);
+  EXPECT_NEAR(increment.d_eps.zz, std::log1p(-5e-3), 1e-15);
   EXPECT_NEAR(increment.d_eps.xz, 0.0, 1e-15);
+  stretch(0, 0) = 1.0 + 2e-10;
+  stretch(1, 1) = 1.0 - 5e-10;
+  const ObjectiveIncrement small = objective_increment(stretch);
+  EXPECT_NEAR(small.d_eps.xx, std::log1p(stretch(0, 0) - 1.0), 1e-25);
+  EXPECT_NEAR(small.d_eps.zz, std::log1p(stretch(1, 1) - 1.0), 1e-25);
+  EXPECT_EQ(small.d_eps.xz, 0.0);
+}
+
+TEST(Kinematics, TheStrainIncrementsTraceIsTheVolumeChange) {
+  // tr(ln DU) = ln det DU = ln det DF for any DF with det > 0 (random, up to 30 % strain and
+  // rotations over the circle). Rounding: 1e-14.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> entry(-0.3, 0.3);
+  for (int sample = 0; sample < 1000; ++sample) {
+    Mat2 f;
+    f << 1.0 + entry(rng), entry(rng), entry(rng), 1.0 + entry(rng);
+    if (!(f.determinant() > 0.1)) continue;
+    const ObjectiveIncrement increment = objective_increment(rotation_by(10.0 * entry(rng)) * f);
+    EXPECT_NEAR(increment.d_eps.xx + increment.d_eps.zz, std::log(f.determinant()), 1e-14);
+  }
+}
+
+// A separated point (opened to max_opening, no stress) squeezed while sheared hard: the step of a
+// point held on a no-slip base under a node moving at 24 m/s (the fixed weak layer's a = 10 run at
+// 3.125 mm, t = 1.54 s: dt L = 9.85e-6 [0 7714; 0 -139] 1/s, a shear of 0.076 a step). Its volume
+// falls by det DF = 0.99863 a step. The volumes must add up (docs/theory.md, "Opening and
+// closing"): ln det F = ln(parted volume, here 1) + opening + elastic volume change tr(sigma) / (3 K),
+// exactly for psi = 0, whatever the returns do (the shear on a stress-free point meets the cut-off
+// and opens a little, 1.4e-7 a step, to make room for the few pascals the cone carries there). So
+// the opening closes by about ln det DF a step, and once it is closed the grains take the squeeze.
+// With DU - I the trace is +7.3e-5 (a dilation: the shear's g^2/4 beats the squeeze's -1.37e-3):
+// the sum broke by 1.4e-3 a step, the opening stayed at the limit while the volume went to zero in
+// 0.35 s, and the run failed when it reached 0.
+TEST(Kinematics, ASeparatedPointSqueezedInShearClosesAsItsVolumeShrinks) {
+  const double E = 10e6, nu = 0.3, K = E / (3.0 * (1.0 - 2.0 * nu));
+  const ConstitutiveModel sand = make_mohr_coulomb(E, nu, 1.0, 30.0 * std::acos(-1.0) / 180.0, 0.0, 0.0);
+  Mat2 dF;
+  dF << 1.0, 9.85e-6 * 7714.33, 0.0, 1.0 - 9.85e-6 * 139.196;
+  const double log_det = std::log(dF.determinant());
+  Mat2 F = std::sqrt(2.0) * Mat2::Identity();  // twice the volume it parted from
+  MaterialState state;
+  double opening = max_opening;
+  const int steps_to_close = static_cast<int>(std::floor(-max_opening / log_det));  // 505
+  for (int step = 1; step <= steps_to_close + 20; ++step) {
+    const ObjectiveIncrement increment = objective_increment(dF);
+    const OpeningUpdate updated =
+        update_with_opening(sand, MaterialState{rotate(state.sigma, increment.rotation), state.eps_p}, opening,
+                            increment.d_eps);
+    state = updated.state;
+    opening = updated.opening;
+    F = dF * F;
+    limit_opening(F, opening, max_opening);
+    // The volumes add up, to the rounding of a sum of n terms of 1e-3 (1e-12).
+    const double elastic = (state.sigma.xx + state.sigma.zz + state.sigma.yy) / (3.0 * K);
+    ASSERT_NEAR(std::log(F.determinant()) - opening - elastic, 0.0, 1e-12) << "step " << step;
+    // While open it carries at most the cone's stress at the cut-off, 2 c cos(phi) / (1 - sin(phi))
+    // = 3.5 Pa (docs/theory.md), and the opening falls by ln det DF a step, less what the cut-off
+    // opens for that stress (its elastic strain, 3.5 Pa / K = 4e-7).
+    if (step < steps_to_close - 1) {
+      ASSERT_LE(std::abs(state.sigma.zz), 3.5) << "step " << step;
+      ASSERT_NEAR(opening, max_opening + step * log_det, 4.2e-7 + 1e-12 * step) << "step " << step;
+    }
+  }
+  EXPECT_LT(opening, 1e-6);
+  EXPECT_LT(state.sigma.xx + state.sigma.zz, -1e3);  // the grains loaded: 1.4e-3 a step on K = 8.3 MPa
 }
 
 TEST(Kinematics, FbarTakesTheCellVolumeChangeAndKeepsTheIsochoricPart) {

@@ -3,8 +3,8 @@
 // nodal velocities. For a block moving with an affine velocity field v = (rate (x - x_c), 0) the
 // nodal velocities are that field wherever a node sees the whole B-spline (or linear) stencil of
 // points, so an interior point's stress grows in one step by the plane-strain Hooke increment of
-// the strain dt rate: d sigma_xx = (lambda + 2 G) dt rate, d sigma_zz = d sigma_yy = lambda dt rate,
-// exactly up to round-off (the objective update of a pure stretch has no rotation and F-bar
+// the strain e = ln(1 + dt rate) (the logarithmic increment, docs/theory.md): d sigma_xx =
+// (lambda + 2 G) e, d sigma_zz = d sigma_yy = lambda e, exactly up to round-off (the objective update of a pure stretch has no rotation and F-bar
 // averages a uniform volume change to itself). Mapping the momenta on top of the first
 // transfer's (not cleared) would double the nodal velocities and the increment.
 #include <gtest/gtest.h>
@@ -45,7 +45,7 @@ TEST_P(MuslStrainRate, AnAffineStretchGivesHookesIncrementInTheInterior) {
   const double dt = simulation.step();
   const double lambda = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
   const double G = E / (2.0 * (1.0 + nu));
-  const double strain = dt * rate;
+  const double strain = std::log1p(dt * rate);
   int interior = 0;
   const auto& points = simulation.points();
   for (std::size_t p = 0; p < points.size(); ++p) {
