@@ -266,9 +266,21 @@ Simulation::StepSums Simulation::update_stress(double dt) {
     return terms;
   }, &work_.block_seconds);
   if (inverted < n) {
-    throw SimulationError("the deformation of " + describe_point(points_, inverted, scene_.materials) +
-                          " inverted in one step at t = " + std::to_string(time_) +
-                          " s: the time step is too large for the velocities (lower solver.cfl)");
+    // The numbers that tell a step too long (det dF far from 1) from a point whose volume had
+    // already gone (V / V0 near 0 before the step, so that F-bar's cell average is not defined).
+    const auto p = static_cast<std::size_t>(inverted);
+    std::ostringstream text;
+    text << "the deformation of " << describe_point(points_, p, scene_.materials) << " inverted in one step at t = "
+         << std::to_string(time_) << " s (det dF = " << (Mat2::Identity() + dt * L[p]).determinant()
+         << " before F-bar, its volume " << points_.volume(p) / points_.volume0[p]
+         << " of its initial one before the step): ";
+    if (points_.volume(p) < 1e-6 * points_.volume0[p]) {
+      text << "its volume had vanished before the step, which a shorter step does not mend (a defect: please report it "
+              "with the run's checkpoint.h5)";
+    } else {
+      text << "the time step is too large for the velocities (lower solver.cfl)";
+    }
+    throw SimulationError(text.str());
   }
   StepSums sums;
   sums.internal_work = sum[0];

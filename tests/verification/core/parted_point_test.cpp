@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "core/simulation.hpp"
 #include "material/material.hpp"
@@ -67,8 +68,8 @@ TEST(PartedPoint, AlonePartedPointIsHeldAtTwiceItsVolume) {
   // Twice the volume, and the elastic volume change at the cut-off on top: t / K ~ 1e-7.
   EXPECT_LE(largest, 2.0 * (1.0 + 1e-6));
   EXPECT_EQ(point.opening[0], max_opening);
-  // Separated at t = ln 2 / (2 lambda) = 0.069 s; a step of ~3e-4 s and the first-order strain
-  // sum (tr(DU - I) against ln det DF) move it by less than 0.005 s.
+  // Separated at t = ln 2 / (2 lambda) = 0.069 s; a step of ~3e-4 s moves it by less than 0.005 s
+  // (the opening sums ln det DF exactly, docs/theory.md "Why the logarithm").
   EXPECT_NEAR(separated_at, std::log(2.0) / (2.0 * lambda), 0.005);
   EXPECT_GE(C_separated(0, 0), lambda - 2.0 * t / (density * D) * separated_at);
   EXPECT_LE(C_separated(0, 0), lambda);
@@ -80,6 +81,38 @@ TEST(PartedPoint, AlonePartedPointIsHeldAtTwiceItsVolume) {
   EXPECT_LE((point.C[0] - C_separated).cwiseAbs().maxCoeff(), 1e-10);
   EXPECT_NEAR(point.v[0].x(), v.x(), 1e-12);
   EXPECT_NEAR(point.v[0].y(), v.y(), 1e-12);
+}
+
+// A point whose volume has gone (F = 0: how the fixed weak layer's a = 10 run at 3.125 mm ended
+// before the logarithmic strain increment, docs/theory.md "Why the logarithm"), alone in its cell,
+// so that F-bar's cell average is 0 / 0. The guard stops the run and says that a shorter step will
+// not mend it, with the numbers that show why (det dF near 1, the volume 0), and names the point
+// by its id.
+TEST(PartedPoint, AVanishedVolumeIsReportedAsADefectNotAsAStepTooLong) {
+  const double h = 0.1, density = 1600.0;
+  domain::Scene scene = testing::block_scene(testing::mohr_coulomb_material(density, 10.0e6, 0.3, 1.0, 30.0), h, 16,
+                                             16, 0.0, 0.0, 0.0);
+  scene.zones.clear();
+  scene.walls.clear();
+  scene.config.initial.method = config::InitialStress::k0;
+  scene.config.initial.relaxation_max_steps = 1;
+  core::Simulation simulation(scene);
+  simulation.mutable_points().add(Vec2(0.6, 0.8), 0.25 * h * h, density, 0, 0);
+  simulation.form_initial_state();
+  core::SimulationState state = simulation.state();
+  state.points.F = {Mat2::Zero()};
+  simulation.restore(state);
+  try {
+    simulation.step();
+    FAIL() << "no guard stopped the step";
+  } catch (const core::SimulationError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("point 0 (the frames' id;"), std::string::npos) << message;
+    EXPECT_NE(message.find("inverted in one step"), std::string::npos) << message;
+    EXPECT_NE(message.find("its volume 0 of its initial one"), std::string::npos) << message;
+    EXPECT_NE(message.find("which a shorter step does not mend"), std::string::npos) << message;
+    EXPECT_EQ(message.find("lower solver.cfl"), std::string::npos) << message;
+  }
 }
 
 }  // namespace
