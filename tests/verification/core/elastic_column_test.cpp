@@ -41,11 +41,13 @@ double settled_stress_error(int cells_over_height) {
 }
 
 TEST(ElasticColumn, SelfWeightStressConvergesAtLeastLinearly) {
-  const std::vector<int> resolutions = {4, 8, 16, 32};
+  const std::vector<int> resolutions = {4, 8, 16, 32, 64};
   std::vector<double> errors;
-  for (int n : resolutions) errors.push_back(settled_stress_error(n));
+  for (int n : resolutions) {
+    errors.push_back(settled_stress_error(n));
+    RecordProperty("error_h_over_" + std::to_string(n), std::to_string(errors.back()));
+  }
   for (std::size_t k = 0; k + 1 < errors.size(); ++k) {
-    RecordProperty("error_h_over_" + std::to_string(resolutions[k]), std::to_string(errors[k]));
     // At least linear convergence: halving h at least halves the error (10 % slack for the
     // relaxation tolerance, which is 1e-7 of the weight and so far below these errors).
     EXPECT_LT(errors[k + 1], 0.55 * errors[k]) << "h = H/" << resolutions[k + 1];
