@@ -32,9 +32,9 @@ Mat2 logarithm_of_stretch(const Mat2& U) {
   // Eigenvalues m + r and m - r; ln U = (1/2) ln(det U) I + g (U - m I) with
   // g = (ln(m + r) - ln(m - r)) / (2 r) = atanh(r / m) / r. With e = m - 1, det U = (1 + e)^2 - r^2,
   // so ln det U = log1p(z), z = 2 e + e^2 - r^2: a strain of 1e-10 keeps its digits. The steps of a
-  // flow are small, and there both functions are their series, which cost a tenth of the library's:
+  // flow are small, and there both functions are their series, a third of the library's cost:
   // for |z| < 1e-3, log1p(z) = z - z^2/2 + ... - z^6/6 (the first term left out, z^7/7, is below
-  // 1.5e-19 of z); for y = r / m < 1e-2, atanh(y) / y = 1 + y^2/3 + ... + y^8/9 (y^10/11 < 1e-21).
+  // 1.5e-19 of z); for q = r / m < 1e-2, atanh(q) / q = 1 + q^2/3 + ... + q^8/9 (q^10/11 < 1e-21).
   const double half_difference = 0.5 * (U(0, 0) - U(1, 1));
   const double r_squared = half_difference * half_difference + U(0, 1) * U(0, 1);
   const double e = 0.5 * ((U(0, 0) - 1.0) + (U(1, 1) - 1.0));
@@ -44,7 +44,7 @@ Mat2 logarithm_of_stretch(const Mat2& U) {
       0.5 * (std::abs(z) < 1e-3
                  ? z * (1.0 - z * (1.0 / 2.0 - z * (1.0 / 3.0 - z * (1.0 / 4.0 - z * (1.0 / 5.0 - z / 6.0)))))
                  : std::log1p(z));
-  const double y = r_squared * inverse_m * inverse_m;  // (r / m)^2
+  const double y = r_squared * inverse_m * inverse_m;  // q^2
   double g;
   if (y < 1e-4) {
     g = (1.0 + y * (1.0 / 3.0 + y * (1.0 / 5.0 + y * (1.0 / 7.0 + y / 9.0)))) * inverse_m;

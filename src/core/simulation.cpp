@@ -52,8 +52,8 @@ double vertical_extent_above(const geometry::Polygon& polygon, double x, double 
 // locality, so an array position names no point a user can find).
 std::string describe_point(const Points& points, std::size_t p, const std::vector<domain::Material>& materials) {
   std::ostringstream text;
-  text << "point " << points.id[p] << " (the frames' id; material '" << materials[points.material[p]].name << "', at x = " << points.x[p].x()
-       << " m, z = " << points.x[p].y() << " m)";
+  text << "point " << points.id[p] << " (the frames' id; material '" << materials[points.material[p]].name
+       << "', at x = " << points.x[p].x() << " m, z = " << points.x[p].y() << " m)";
   return text.str();
 }
 

@@ -105,9 +105,8 @@ TEST(UnstableRun, TheFailedRunsCheckpointHoldsTheLastGoodState) {
   // The message names the point by its seeding number (the frames' `id`), not by its place in the
   // reordered arrays: the point with that id is where the message says, to the 6 digits printed.
   std::smatch named;
-  ASSERT_TRUE(std::regex_search(result.err, named,
-                                std::regex(R"(point ([0-9]+) \(the frames' id; [^)]*at x = ([-+0-9.e]+) m, z = ([-+0-9.e]+) m\))")))
-      << result.err;
+  const std::regex named_point(R"(point ([0-9]+) \(the frames' id; [^)]*at x = ([-+0-9.e]+) m, z = ([-+0-9.e]+) m\))");
+  ASSERT_TRUE(std::regex_search(result.err, named, named_point)) << result.err;
   const auto id = std::stoi(named[1].str());
   const auto found = std::find(state.points.id.begin(), state.points.id.end(), id);
   ASSERT_NE(found, state.points.id.end()) << "no point has id " << id;
