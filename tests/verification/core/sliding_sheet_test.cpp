@@ -14,8 +14,8 @@
 // and is disabled, kept to show by how much: such a sheet lies within the lowest node row's
 // support, the no-slip base takes most of its momentum in its first steps, and APIC keeps the
 // rest as a linear shear from the base to the node above it, which the points only follow at a
-// fraction of the node's speed (docs/validation.md, "A sheet ahead of the front"). Measured (2026-12-21, h = 12.5 mm), u at
-// 0.05 s and |du/dt| against the strength's:
+// fraction of the node's speed (docs/validation.md, "A sheet ahead of the front"). Measured
+// (2026-12-21, h = 12.5 mm), u at 0.05 s and |du/dt| against the strength's:
 //   T = h/2: 0.18 m/s, 0.380 m/s2 against 1.802 (-78.9 %); T = h: 0.40 m/s, 0.802 against 1.753
 //   (-54.2 %); T = 2h: 0.57 m/s, 1.331 against 1.728 (-23.0 %); T = 4h: 0.60 m/s, 2.048 against
 //   1.715 (+19.4 %). Under PIC the h/2 sheet stops at once (u = 0). On the Coulomb base all four
