@@ -66,6 +66,10 @@ Mat2 fbar(const Mat2& dF, double cell_average_J) {
   return std::sqrt(cell_average_J / dF.determinant()) * dF;
 }
 
+Mat2 next_deformation(const Mat2& F, const Mat2& dF) {
+  return std::sqrt(dF.determinant() * F.determinant()) * Mat2::Identity();
+}
+
 void limit_opening(Mat2& F, double& opening, double limit) {
   if (!(opening > limit)) return;
   F *= std::exp(-0.5 * (opening - limit));

@@ -35,6 +35,10 @@ ObjectiveIncrement objective_increment(const Mat2& dF);
 // dimensions) dF_bar = (J_bar / det dF)^(1/2) dF, so that det dF_bar = J_bar.
 Mat2 fbar(const Mat2& dF, double cell_average_J);
 
+// The point's F after a step with increment dF, kept as its volume ratio alone: sqrt(det dF det F) I
+// (core/simulation.cpp, commit_new_state, says why).
+Mat2 next_deformation(const Mat2& F, const Mat2& dF);
+
 // Holds a point's opening at `limit` (max_opening, docs/theory.md "Opening and closing"): the
 // opening beyond it is taken out of F isotropically in the plane (F times exp(-(o - limit) / 2), so
 // det F times exp(-(o - limit))) and the opening set to the limit. At or below the limit, F and the

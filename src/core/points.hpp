@@ -14,7 +14,8 @@ struct Points {
   std::vector<Vec2> x_start;       // position at release (t = 0), for displacement
   std::vector<Vec2> v;             // velocity, m/s
   std::vector<Mat2> C;             // APIC affine velocity matrix, 1/s
-  std::vector<Mat2> F;             // deformation gradient (with F-bar applied)
+  std::vector<Mat2> F;             // sqrt(J) I: the volume ratio J = V / V0 as an isotropic F (core/simulation.cpp,
+                                   // commit_new_state, says why not the product of the steps' dF)
   std::vector<double> mass;        // kg per metre of width
   std::vector<double> volume0;     // initial area, m2 (volume per metre of width)
   std::vector<Sym3> sigma;         // effective stress, Pa, tension positive

@@ -347,10 +347,17 @@ void Simulation::check_new_state(double dt, const StepSums& sums) const {
 
 void Simulation::commit_new_state(double dt) {
   // F first: its increment's F-bar cell is found at the old position.
+  // A point keeps only its volume ratio J, as F = sqrt(J) I: the stress update is incremental
+  // (ln DU of each step), so nothing else needs the history of F, and the product of the steps'
+  // dF loses J in a point sheared for long. Its entries grow while its determinant stays near 1:
+  // in the fixed weak layer's a = 10 run at 3.125 mm a point of the sheet on the base (plastic
+  // strain 1660) had entries of 4e8, so det F, a difference of two products of 1.6e13, had no
+  // digit left, fell to 0 and stopped the run (docs/validation.md, "The logarithmic strain
+  // increment"). J times det dF each step keeps J to a few ulps a step.
   const auto n = static_cast<std::int64_t>(points_.size());
 #pragma omp parallel for schedule(static) if (worth_parallel(points_.size()))
   for (std::int64_t p = 0; p < n; ++p) {
-    points_.F[p] = deformation_increment(p, dt) * points_.F[p];
+    points_.F[p] = next_deformation(points_.F[p], deformation_increment(p, dt));
     limit_opening(points_.F[p], work_.opening_next[p], max_opening);
     points_.x[p] = next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt);
   }

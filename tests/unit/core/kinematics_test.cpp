@@ -171,6 +171,26 @@ TEST(Kinematics, FbarTakesTheCellVolumeChangeAndKeepsTheIsochoricPart) {
   EXPECT_LE((fbar(f, f.determinant()) - f).cwiseAbs().maxCoeff(), 1e-15);
 }
 
+TEST(Kinematics, TheVolumeRatioSurvivesAStretchThatLosesTheProductsDeterminant) {
+  // 4000 steps of an isochoric stretch by e^0.01 along axes at 30 deg to x: the product of the
+  // dF has entries of e^40 / 2 ~ 1e17, so its determinant (1 exactly) is a difference of two
+  // products of 1e34 and keeps no digit. The volume ratio alone, det dF times J each step, stays 1
+  // to the rounding of 4000 products (1e-12).
+  Mat2 stretch = Mat2::Zero();
+  stretch(0, 0) = std::exp(0.01);
+  stretch(1, 1) = std::exp(-0.01);
+  const Mat2 dF = rotation_by(0.5236) * stretch * rotation_by(-0.5236);
+  Mat2 product = Mat2::Identity(), kept = Mat2::Identity();
+  for (int step = 0; step < 4000; ++step) {
+    product = dF * product;
+    kept = next_deformation(kept, dF);
+  }
+  EXPECT_GT(std::abs(product.determinant() - 1.0), 0.1);  // the product has lost it
+  EXPECT_NEAR(kept.determinant(), 1.0, 1e-12);
+  EXPECT_EQ(kept(0, 1), 0.0);
+  EXPECT_EQ(kept(0, 0), kept(1, 1));
+}
+
 TEST(Kinematics, AnOpeningBeyondTheLimitIsTakenOutOfTheVolume) {
   Mat2 f;
   f << 3.0, 0.4, -0.2, 2.5;
