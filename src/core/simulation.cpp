@@ -250,11 +250,10 @@ Simulation::StepSums Simulation::update_stress(double dt) {
       const auto& model = scene_.materials[active_material(p)].model;
       const OpeningUpdate opened = update_with_opening(model, rotated, points_.opening[p], increment.d_eps);
       const MaterialState& updated = opened.state;
-      const Mat2 F_next = dF * points_.F[p];
       work_.sigma_next[p] = updated.sigma;
       work_.eps_p_next[p] = updated.eps_p;
       work_.opening_next[p] = opened.opening;
-      const double volume = points_.volume0[p] * F_next.determinant();
+      const double volume = points_.volume(p) * dF.determinant();  // after the step
       terms[0] = volume * 0.5 * contract(rotated.sigma + updated.sigma, increment.d_eps);
     }
     const Sym3& sigma = work_.sigma_next[p];

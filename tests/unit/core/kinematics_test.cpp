@@ -142,7 +142,7 @@ TEST(Kinematics, ASeparatedPointSqueezedInShearClosesAsItsVolumeShrinks) {
                             increment.d_eps);
     state = updated.state;
     opening = updated.opening;
-    F = dF * F;
+    F = next_deformation(F, dF);  // as Simulation::commit_new_state
     limit_opening(F, opening, max_opening);
     // The volumes add up, to the rounding of a sum of n terms of 1e-3 (1e-12).
     const double elastic = (state.sigma.xx + state.sigma.zz + state.sigma.yy) / (3.0 * K);
