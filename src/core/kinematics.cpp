@@ -66,13 +66,11 @@ Mat2 fbar(const Mat2& dF, double cell_average_J) {
   return std::sqrt(cell_average_J / dF.determinant()) * dF;
 }
 
-Mat2 next_deformation(const Mat2& F, const Mat2& dF) {
-  return std::sqrt(dF.determinant() * F.determinant()) * Mat2::Identity();
-}
+double next_volume_ratio(double J, const Mat2& dF) { return J * dF.determinant(); }
 
-void limit_opening(Mat2& F, double& opening, double limit) {
+void limit_opening(double& J, double& opening, double limit) {
   if (!(opening > limit)) return;
-  F *= std::exp(-0.5 * (opening - limit));
+  J *= std::exp(-(opening - limit));
   opening = limit;
 }
 

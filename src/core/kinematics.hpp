@@ -35,14 +35,13 @@ ObjectiveIncrement objective_increment(const Mat2& dF);
 // dimensions) dF_bar = (J_bar / det dF)^(1/2) dF, so that det dF_bar = J_bar.
 Mat2 fbar(const Mat2& dF, double cell_average_J);
 
-// The point's F after a step with increment dF, kept as its volume ratio alone: sqrt(det dF det F) I
-// (core/simulation.cpp, commit_new_state, says why).
-Mat2 next_deformation(const Mat2& F, const Mat2& dF);
+// The point's volume ratio J = V / V0 after a step with increment dF: J det dF (core/simulation.cpp,
+// commit_new_state, says why a point keeps J and not the product of its steps' dF).
+double next_volume_ratio(double J, const Mat2& dF);
 
 // Holds a point's opening at `limit` (max_opening, docs/theory.md "Opening and closing"): the
-// opening beyond it is taken out of F isotropically in the plane (F times exp(-(o - limit) / 2), so
-// det F times exp(-(o - limit))) and the opening set to the limit. At or below the limit, F and the
-// opening are left as they are.
-void limit_opening(Mat2& F, double& opening, double limit);
+// opening beyond it is taken out of the volume ratio (J times exp(-(o - limit))) and the opening
+// set to the limit. At or below the limit, J and the opening are left as they are.
+void limit_opening(double& J, double& opening, double limit);
 
 }  // namespace runout

@@ -10,7 +10,7 @@ void Points::add(const Vec2& position, double area, double density, int material
   x_start.push_back(position);
   v.push_back(Vec2::Zero());
   C.push_back(Mat2::Zero());
-  F.push_back(Mat2::Identity());
+  J.push_back(1.0);
   mass.push_back(density * area);
   volume0.push_back(area);
   sigma.push_back(Sym3{});
@@ -25,7 +25,7 @@ void Points::reserve(std::size_t n) {
   x_start.reserve(n);
   v.reserve(n);
   C.reserve(n);
-  F.reserve(n);
+  J.reserve(n);
   mass.reserve(n);
   volume0.reserve(n);
   sigma.reserve(n);
@@ -53,7 +53,7 @@ void permute(Points& points, const std::vector<std::int32_t>& order, const Permu
   permute_field(points.x_start, order, scratch.vec2);
   permute_field(points.v, order, scratch.vec2);
   permute_field(points.C, order, scratch.mat2);
-  permute_field(points.F, order, scratch.mat2);
+  permute_field(points.J, order, scratch.real);
   permute_field(points.mass, order, scratch.real);
   permute_field(points.volume0, order, scratch.real);
   permute_field(points.sigma, order, scratch.sym3);
@@ -69,7 +69,7 @@ void shrink_to_fit(Points& points) {
   points.x_start.shrink_to_fit();
   points.v.shrink_to_fit();
   points.C.shrink_to_fit();
-  points.F.shrink_to_fit();
+  points.J.shrink_to_fit();
   points.mass.shrink_to_fit();
   points.volume0.shrink_to_fit();
   points.sigma.shrink_to_fit();

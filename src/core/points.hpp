@@ -3,8 +3,6 @@
 #include <cstdint>
 #include <vector>
 
-#include <Eigen/LU>  // determinant
-
 #include "material/tensor.hpp"
 
 namespace runout::core {
@@ -14,8 +12,8 @@ struct Points {
   std::vector<Vec2> x_start;       // position at release (t = 0), for displacement
   std::vector<Vec2> v;             // velocity, m/s
   std::vector<Mat2> C;             // APIC affine velocity matrix, 1/s
-  std::vector<Mat2> F;             // sqrt(J) I: the volume ratio J = V / V0 as an isotropic F (core/simulation.cpp,
-                                   // commit_new_state, says why not the product of the steps' dF)
+  std::vector<double> J;           // volume ratio V / V0 (core/simulation.cpp, commit_new_state, says why
+                                   // a point keeps it and not the product of its steps' dF)
   std::vector<double> mass;        // kg per metre of width
   std::vector<double> volume0;     // initial area, m2 (volume per metre of width)
   std::vector<Sym3> sigma;         // effective stress, Pa, tension positive
@@ -27,7 +25,7 @@ struct Points {
                                        // although the solver reorders the arrays for locality
 
   std::size_t size() const { return x.size(); }
-  double volume(std::size_t p) const { return volume0[p] * F[p].determinant(); }
+  double volume(std::size_t p) const { return volume0[p] * J[p]; }
   void add(const Vec2& position, double area, double density, int material_id, int zone_id);
   void reserve(std::size_t n);  // room for n points in every field (exactly: no growth by doubling)
 };

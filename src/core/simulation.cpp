@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/LU>  // determinant
 #include <omp.h>
 
 #include "core/kinematics.hpp"
@@ -345,8 +346,8 @@ void Simulation::check_new_state(double dt, const StepSums& sums) const {
 }
 
 void Simulation::commit_new_state(double dt) {
-  // F first: its increment's F-bar cell is found at the old position.
-  // A point keeps only its volume ratio J, as F = sqrt(J) I: the stress update is incremental
+  // J first: its increment's F-bar cell is found at the old position.
+  // A point keeps only its volume ratio J, not F: the stress update is incremental
   // (ln DU of each step), so nothing else needs the history of F, and the product of the steps'
   // dF loses J in a point sheared for long. Its entries grow while its determinant stays near 1:
   // in the fixed weak layer's a = 10 run at 3.125 mm a point of the sheet on the base (plastic
@@ -356,8 +357,8 @@ void Simulation::commit_new_state(double dt) {
   const auto n = static_cast<std::int64_t>(points_.size());
 #pragma omp parallel for schedule(static) if (worth_parallel(points_.size()))
   for (std::int64_t p = 0; p < n; ++p) {
-    points_.F[p] = next_deformation(points_.F[p], deformation_increment(p, dt));
-    limit_opening(points_.F[p], work_.opening_next[p], max_opening);
+    points_.J[p] = next_volume_ratio(points_.J[p], deformation_increment(p, dt));
+    limit_opening(points_.J[p], work_.opening_next[p], max_opening);
     points_.x[p] = next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt);
   }
   std::swap(points_.v, work_.v_next);
@@ -646,7 +647,7 @@ void Simulation::restore(const SimulationState& state) {
   const auto& saved = state.points;
   const std::size_t n = saved.size();
   const bool complete = saved.x_start.size() == n && saved.v.size() == n && saved.C.size() == n &&
-                        saved.F.size() == n && saved.mass.size() == n && saved.volume0.size() == n &&
+                        saved.J.size() == n && saved.mass.size() == n && saved.volume0.size() == n &&
                         saved.sigma.size() == n && saved.eps_p.size() == n && saved.opening.size() == n &&
                         saved.material.size() == n &&
                         saved.zone.size() == n && saved.id.size() == n;

@@ -264,7 +264,7 @@ void write_points(hid_t file, const core::Points& points) {
   write_vectors(group, "x_start", points.x_start, "m");
   write_vectors(group, "v", points.v, "m/s");
   write_matrices(group, "C", points.C, "1/s");
-  write_matrices(group, "F", points.F, "1");
+  write_array(group, "J", points.J, 1, "1 (volume ratio V / V0)");
   write_array(group, "mass", points.mass, 1, "kg/m");
   write_array(group, "volume0", points.volume0, 1, "m2");
   write_stresses(group, "sigma", points.sigma, "Pa");
@@ -551,7 +551,7 @@ core::Points read_points(const Reader& reader, hid_t file) {
   points.x_start = unflatten_vectors(reader.array<double>(group, where, "x_start", 2, n));
   points.v = unflatten_vectors(reader.array<double>(group, where, "v", 2, n));
   points.C = unflatten_matrices(reader.array<double>(group, where, "C", 4, n));
-  points.F = unflatten_matrices(reader.array<double>(group, where, "F", 4, n));
+  points.J = reader.array<double>(group, where, "J", 1, n);
   points.mass = reader.array<double>(group, where, "mass", 1, n);
   points.volume0 = reader.array<double>(group, where, "volume0", 1, n);
   points.sigma = unflatten_stresses(reader.array<double>(group, where, "sigma", 4, n));

@@ -115,7 +115,7 @@ void expect_same_run(const fs::path& reference, const fs::path& resumed) {
       differing += !same_bits(u.x[p][i], v.x[p][i]) + !same_bits(u.v[p][i], v.v[p][i]);
     }
     differing += !same_bits(u.sigma[p].xx, v.sigma[p].xx) + !same_bits(u.sigma[p].xz, v.sigma[p].xz) +
-                 !same_bits(u.eps_p[p], v.eps_p[p]) + !same_bits(u.opening[p], v.opening[p]) + !same_bits(u.F[p](0, 1), v.F[p](0, 1));
+                 !same_bits(u.eps_p[p], v.eps_p[p]) + !same_bits(u.opening[p], v.opening[p]) + !same_bits(u.J[p], v.J[p]);
   }
   EXPECT_EQ(differing, 0) << "point values that differ between the runs";
 }

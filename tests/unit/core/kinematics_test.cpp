@@ -118,7 +118,7 @@ TEST(Kinematics, TheStrainIncrementsTraceIsTheVolumeChange) {
 // point held on a no-slip base under a node moving at 24 m/s (the fixed weak layer's a = 10 run at
 // 3.125 mm, t = 1.54 s: dt L = 9.85e-6 [0 7714; 0 -139] 1/s, a shear of 0.076 a step). Its volume
 // falls by det DF = 0.99863 a step. The volumes must add up (docs/theory.md, "Opening and
-// closing"): ln det F = ln(parted volume, here 1) + opening + elastic volume change tr(sigma) / (3 K),
+// closing"): ln J = ln(parted volume, here 1) + opening + elastic volume change tr(sigma) / (3 K),
 // exactly for psi = 0, whatever the returns do (the shear on a stress-free point meets the cut-off
 // and opens a little, 1.4e-7 a step, to make room for the few pascals the cone carries there). So
 // the opening closes by about ln det DF a step, and once it is closed the grains take the squeeze.
@@ -131,7 +131,7 @@ TEST(Kinematics, ASeparatedPointSqueezedInShearClosesAsItsVolumeShrinks) {
   Mat2 dF;
   dF << 1.0, 9.85e-6 * 7714.33, 0.0, 1.0 - 9.85e-6 * 139.196;
   const double log_det = std::log(dF.determinant());
-  Mat2 F = std::sqrt(2.0) * Mat2::Identity();  // twice the volume it parted from
+  double J = 2.0;  // twice the volume it parted from
   MaterialState state;
   double opening = max_opening;
   const int steps_to_close = static_cast<int>(std::floor(-max_opening / log_det));  // 505
@@ -142,11 +142,11 @@ TEST(Kinematics, ASeparatedPointSqueezedInShearClosesAsItsVolumeShrinks) {
                             increment.d_eps);
     state = updated.state;
     opening = updated.opening;
-    F = next_deformation(F, dF);  // as Simulation::commit_new_state
-    limit_opening(F, opening, max_opening);
+    J = next_volume_ratio(J, dF);  // as Simulation::commit_new_state
+    limit_opening(J, opening, max_opening);
     // The volumes add up, to the rounding of a sum of n terms of 1e-3 (1e-12).
     const double elastic = (state.sigma.xx + state.sigma.zz + state.sigma.yy) / (3.0 * K);
-    ASSERT_NEAR(std::log(F.determinant()) - opening - elastic, 0.0, 1e-12) << "step " << step;
+    ASSERT_NEAR(std::log(J) - opening - elastic, 0.0, 1e-12) << "step " << step;
     // While open it carries at most the cone's stress at the cut-off, 2 c cos(phi) / (1 - sin(phi))
     // = 3.5 Pa (docs/theory.md), and the opening falls by ln det DF a step, less what the cut-off
     // opens for that stress (its elastic strain, 3.5 Pa / K = 4e-7).
@@ -180,36 +180,33 @@ TEST(Kinematics, TheVolumeRatioSurvivesAStretchThatLosesTheProductsDeterminant) 
   stretch(0, 0) = std::exp(0.01);
   stretch(1, 1) = std::exp(-0.01);
   const Mat2 dF = rotation_by(0.5236) * stretch * rotation_by(-0.5236);
-  Mat2 product = Mat2::Identity(), kept = Mat2::Identity();
+  Mat2 product = Mat2::Identity();
+  double J = 1.0;
   for (int step = 0; step < 4000; ++step) {
     product = dF * product;
-    kept = next_deformation(kept, dF);
+    J = next_volume_ratio(J, dF);
   }
   EXPECT_GT(std::abs(product.determinant() - 1.0), 0.1);  // the product has lost it
-  EXPECT_NEAR(kept.determinant(), 1.0, 1e-12);
-  EXPECT_EQ(kept(0, 1), 0.0);
-  EXPECT_EQ(kept(0, 0), kept(1, 1));
+  EXPECT_NEAR(J, 1.0, 1e-12);
 }
 
 TEST(Kinematics, AnOpeningBeyondTheLimitIsTakenOutOfTheVolume) {
-  Mat2 f;
-  f << 3.0, 0.4, -0.2, 2.5;
-  const Mat2 before = f;
-  // Opened 1.5 (a volume e^1.5 = 4.5 times that parted from), held at ln 2: e^-(1.5 - ln 2) goes,
-  // in plane and isotropically, so the shape F / sqrt(det F) stays. Rounding only: 1e-13.
+  const double before = 7.1;  // J of a point that parted and opened
+  // Opened 1.5 (a volume e^1.5 = 4.5 times that parted from), held at ln 2: a factor
+  // e^-(1.5 - ln 2) = 2 e^-1.5 of the volume goes. Rounding of one product and exp: 1e-15.
   const double limit = std::log(2.0);
+  double J = before;
   double opening = 1.5;
-  limit_opening(f, opening, limit);
+  limit_opening(J, opening, limit);
   EXPECT_EQ(opening, limit);
-  EXPECT_NEAR(f.determinant(), before.determinant() * 2.0 * std::exp(-1.5), 1e-13 * before.determinant());
-  EXPECT_LE((f / std::sqrt(f.determinant()) - before / std::sqrt(before.determinant())).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_NEAR(J, before * 2.0 * std::exp(-1.5), 1e-15 * before);
   // At or below the limit nothing changes, bit for bit.
   for (const double below : {0.0, 0.3, limit}) {
-    Mat2 g = before;
+    double j = before;
     double o = below;
-    limit_opening(g, o, limit);
+    limit_opening(j, o, limit);
     EXPECT_EQ(o, below);
-    EXPECT_TRUE(g == before);
+    EXPECT_EQ(j, before);
   }
 }
 

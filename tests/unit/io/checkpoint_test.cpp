@@ -73,9 +73,7 @@ Checkpoint example_checkpoint(int n_points) {
     Mat2 C;
     C << marker(4, p, 0), marker(4, p, 1), marker(4, p, 2), marker(4, p, 3);  // xz and zx differ
     points.C.push_back(C);
-    Mat2 F;
-    F << just_above_one, marker(5, p, 1), marker(5, p, 2), 1.0;
-    points.F.push_back(F);
+    points.J.push_back(p == 0 ? just_above_one : marker(5, p, 0));
     points.mass.push_back(marker(6, p, 0));
     points.volume0.push_back(marker(7, p, 0));
     points.sigma.push_back({-marker(8, p, 0), -marker(8, p, 1), marker(8, p, 2), -marker(8, p, 3)});
@@ -165,9 +163,9 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
       EXPECT_TRUE(same_bits(s.points.v[p][i], t.points.v[p][i]));
       for (int j = 0; j < 2; ++j) {
         EXPECT_TRUE(same_bits(s.points.C[p](i, j), t.points.C[p](i, j)));
-        EXPECT_TRUE(same_bits(s.points.F[p](i, j), t.points.F[p](i, j)));
       }
     }
+    EXPECT_TRUE(same_bits(s.points.J[p], t.points.J[p]));
     EXPECT_TRUE(same_bits(s.points.mass[p], t.points.mass[p]));
     EXPECT_TRUE(same_bits(s.points.volume0[p], t.points.volume0[p]));
     EXPECT_TRUE(same_bits(s.points.sigma[p].xx, t.points.sigma[p].xx));

@@ -100,7 +100,7 @@ TEST(PartedPoint, AVanishedVolumeIsReportedAsADefectNotAsAStepTooLong) {
   simulation.mutable_points().add(Vec2(0.6, 0.8), 0.25 * h * h, density, 0, 0);
   simulation.form_initial_state();
   core::SimulationState state = simulation.state();
-  state.points.F = {Mat2::Zero()};
+  state.points.J = {0.0};
   simulation.restore(state);
   try {
     simulation.step();

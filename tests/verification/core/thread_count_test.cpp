@@ -52,7 +52,7 @@ TEST(ThreadCount, TwoThreadsGiveTheBitsOfOne) {
     EXPECT_EQ(a.x[p], b.x[p]) << "point " << a.id[p];
     EXPECT_EQ(a.v[p], b.v[p]) << "point " << a.id[p];
     EXPECT_EQ(a.C[p], b.C[p]) << "point " << a.id[p];
-    EXPECT_EQ(a.F[p], b.F[p]) << "point " << a.id[p];
+    EXPECT_EQ(a.J[p], b.J[p]) << "point " << a.id[p];
     EXPECT_EQ(a.sigma[p].xx, b.sigma[p].xx) << "point " << a.id[p];
     EXPECT_EQ(a.sigma[p].zz, b.sigma[p].zz) << "point " << a.id[p];
     EXPECT_EQ(a.sigma[p].xz, b.sigma[p].xz) << "point " << a.id[p];
