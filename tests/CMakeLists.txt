@@ -29,11 +29,12 @@ foreach(layer unit verification validation regression)
     target_link_libraries(${target} PRIVATE GTest::gtest_main)
     if(module STREQUAL "app")
       target_link_libraries(${target} PRIVATE runout_io nlohmann_json::nlohmann_json
-                            VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+                            VTK::CommonCore VTK::CommonDataModel VTK::IOXML
+                            HDF5::HDF5 MPI::MPI_C)  # checkpoint_version.hpp rewrites an attribute
       add_dependencies(${target} runout)
     elseif(module STREQUAL "io")
       target_link_libraries(${target} PRIVATE runout_io VTK::CommonCore VTK::CommonDataModel VTK::IOXML
-                            nlohmann_json::nlohmann_json)
+                            nlohmann_json::nlohmann_json HDF5::HDF5 MPI::MPI_C)
     else()
       target_link_libraries(${target} PRIVATE runout_${module})
     endif()

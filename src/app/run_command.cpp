@@ -206,6 +206,10 @@ io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteCo
   io::Checkpoint checkpoint;
   try {
     checkpoint = io::read_checkpoint(file);
+  } catch (const io::CheckpointVersionError& error) {
+    throw InputError(std::string("cannot resume: ") + error.what() +
+                     ". Resume it with the runout that wrote it, or start the run again with -o " + folder.string() +
+                     " --overwrite; nothing was changed in " + folder.string());
   } catch (const io::CheckpointError& error) {
     throw InputError(std::string("cannot resume from a damaged checkpoint: ") + error.what() +
                      "; nothing was changed in " + folder.string());

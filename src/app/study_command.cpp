@@ -124,7 +124,7 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash) {
         return CaseState::resumable;
       }
     } catch (const io::CheckpointError&) {
-      // damaged: run afresh
+      // damaged, or of another format version: run afresh
     }
   }
   return CaseState::fresh;

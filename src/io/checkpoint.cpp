@@ -650,13 +650,25 @@ RunStatus status_from(const std::string& text) {
   throw Failure("attribute /run/status is '" + text + "' (running, interrupted, failed or finished)");
 }
 
+// A whole file of another format version: read_checkpoint names the file.
+struct OtherVersion {
+  std::int64_t version;
+  std::string written_by;  // "runout 0.1.0 (git 28f1dfd...)", as the file says
+};
+
 Checkpoint read_content(const Reader& reader, hid_t file) {
   const std::string format = reader.text(file, "/", "format");
   if (format != format_name) throw Failure("attribute /format is '" + format + "', not '" + format_name + "'");
   const std::int64_t version = reader.integer(file, "/", "format_version");
   if (version != checkpoint_format_version) {
-    throw Failure("format version " + std::to_string(version) + ", this runout reads version " +
-                  std::to_string(checkpoint_format_version));
+    // Every version so far (1-3) has these two attributes; a future one may not.
+    std::string written_by = "an unknown runout";
+    try {
+      written_by = "runout " + reader.text(file, "/", "runout_version") + " (git " +
+                   reader.text(file, "/", "git_revision") + ")";
+    } catch (const Failure&) {
+    }
+    throw OtherVersion{version, written_by};
   }
   Checkpoint checkpoint;
   auto& provenance = checkpoint.provenance;
@@ -714,6 +726,13 @@ std::string to_string(RunStatus status) {
 CheckpointError::CheckpointError(std::filesystem::path file, const std::string& message)
     : std::runtime_error(file.string() + ": " + message), file_(std::move(file)) {}
 
+CheckpointVersionError::CheckpointVersionError(std::filesystem::path file, std::int64_t version,
+                                               const std::string& written_by)
+    : CheckpointError(std::move(file), "written in checkpoint format " + std::to_string(version) + " by " +
+                                           written_by + "; this runout (" + RUNOUT_VERSION + ") reads format " +
+                                           std::to_string(checkpoint_format_version) + " only"),
+      version_(version) {}
+
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint) {
   write_checkpoint(file, checkpoint, checkpoint.simulation.points);
 }
@@ -749,6 +768,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     Handle in(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open it as HDF5");
     const Reader reader;
     return read_content(reader, in);
+  } catch (const OtherVersion& other) {
+    throw CheckpointVersionError(file, other.version, other.written_by);
   } catch (const Failure& failure) {
     throw CheckpointError(file, std::string(failure.what()) + "; not a readable runout checkpoint");
   }

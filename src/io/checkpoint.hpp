@@ -61,6 +61,17 @@ class CheckpointError : public std::runtime_error {
   std::filesystem::path file_;
 };
 
+// A checkpoint that is whole but of another format version than this runout reads (written by an
+// older or a newer runout): no damage, and the runout that wrote it can still resume it.
+class CheckpointVersionError : public CheckpointError {
+ public:
+  CheckpointVersionError(std::filesystem::path file, std::int64_t version, const std::string& written_by);
+  std::int64_t version() const { return version_; }
+
+ private:
+  std::int64_t version_;
+};
+
 // Replaces `file` atomically. Throws OutputError when it cannot be written (the previous file, if
 // any, is then left as it was).
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint);

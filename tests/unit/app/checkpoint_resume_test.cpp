@@ -48,6 +48,7 @@
 #include "io/checkpoint.hpp"
 #include "io/pvd_series.hpp"
 #include "unit/app/runout_process.hpp"
+#include "unit/io/checkpoint_version.hpp"
 
 namespace runout::app {
 namespace {
@@ -212,6 +213,28 @@ TEST_F(CheckpointResume, ResumingFromADamagedCheckpointIsRefusedAndChangesNothin
         << result.err;
     EXPECT_EQ(snapshot(output), before) << "a refused resume must not touch the folder";
   }
+}
+
+TEST_F(CheckpointResume, ACheckpointOfAnotherFormatVersionIsRefusedAsSuchNotAsDamaged) {
+  // What a tired user meets after updating runout between a run's interruption and its resume:
+  // the message must say the file is whole and what to do, not call it damaged.
+  ScratchFolder scratch("resume_other_version");
+  const fs::path output = scratch / "out";
+  ASSERT_EQ(interrupted_run(output, 40).exit_status, 130);
+  io::testing::set_format_version(output / "checkpoint.h5", io::checkpoint_format_version - 1);
+  const auto before = snapshot(output);
+  const ProcessResult result = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
+  EXPECT_EQ(result.exit_status, 2) << result.err;
+  EXPECT_NE(result.err.find("error: cannot resume: " + (output / "checkpoint.h5").string() +
+                            ": written in checkpoint format " + std::to_string(io::checkpoint_format_version - 1)),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("Resume it with the runout that wrote it, or start the run again with -o " +
+                            output.string() + " --overwrite"),
+            std::string::npos)
+      << result.err;
+  EXPECT_EQ(result.err.find("damaged"), std::string::npos) << result.err;
+  EXPECT_EQ(snapshot(output), before) << "a refused resume must not touch the folder";
 }
 
 TEST_F(CheckpointResume, ResumingWithOtherSettingsIsRefusedNamingBothHashes) {

@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include "io/output_error.hpp"
+#include "unit/io/checkpoint_version.hpp"
 #include "unit/io/temporary_folder.hpp"
 
 namespace runout::io {
@@ -321,6 +322,33 @@ TEST(Checkpoint, AMissingFolderIsAnOutputErrorAndAMissingFileACheckpointError) {
   TemporaryFolder folder;
   EXPECT_THROW(write_checkpoint(folder / "no_such_folder" / "checkpoint.h5", example_checkpoint(1)), OutputError);
   expect_refused(folder / "checkpoint.h5", "no such file");
+}
+
+TEST(Checkpoint, AnotherFormatVersionIsRefusedNamingItAndTheRunoutThatWroteIt) {
+  TemporaryFolder folder;
+  Checkpoint written = example_checkpoint(3);
+  written.provenance.version = "0.0.9";
+  written.provenance.git_revision = "0123456789ab";
+  write_checkpoint(folder / "checkpoint.h5", written);
+  for (const std::int64_t other : {std::int64_t{checkpoint_format_version - 1}, std::int64_t{checkpoint_format_version + 1}}) {
+    testing::set_format_version(folder / "checkpoint.h5", other);
+    try {
+      read_checkpoint(folder / "checkpoint.h5");
+      FAIL() << "read format " << other << " as if it were " << checkpoint_format_version;
+    } catch (const CheckpointVersionError& error) {
+      const std::string message = error.what();
+      EXPECT_EQ(error.version(), other);
+      EXPECT_EQ(error.file(), folder / "checkpoint.h5");
+      EXPECT_NE(message.find("written in checkpoint format " + std::to_string(other) +
+                             " by runout 0.0.9 (git 0123456789ab)"),
+                std::string::npos)
+          << message;
+      EXPECT_NE(message.find("reads format " + std::to_string(checkpoint_format_version) + " only"), std::string::npos)
+          << message;
+    }
+  }
+  testing::set_format_version(folder / "checkpoint.h5", checkpoint_format_version);  // whole again
+  expect_same(written, read_checkpoint(folder / "checkpoint.h5"));
 }
 
 TEST(Checkpoint, GarbageIsRefused) {
