@@ -72,7 +72,10 @@ int check(const CheckOptions& options) {
 }  // namespace
 
 int check_site(const CheckOptions& options) {
-  return guarded([&] { return check(options); });
+  return guarded([&] {
+    config::reject_repeated_overrides(options.overrides);
+    return check(options);
+  });
 }
 
 }  // namespace runout::app

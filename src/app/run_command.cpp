@@ -415,7 +415,10 @@ int run(const RunOptions& options) {
 }  // namespace
 
 int run_site(const RunOptions& options) {
-  return guarded([&] { return run(options); });
+  return guarded([&] {
+    config::reject_repeated_overrides(options.overrides);
+    return run(options);
+  });
 }
 
 }  // namespace runout::app

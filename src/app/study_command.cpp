@@ -411,7 +411,10 @@ int study(const StudyOptions& options, const Ranks& ranks) {
 
 int run_study(const StudyOptions& options) {
   const Ranks ranks;
-  const int status = guarded([&] { return study(options, ranks); });
+  const int status = guarded([&] {
+    config::reject_repeated_overrides(options.overrides);
+    return study(options, ranks);
+  });
   if (ranks.size() > 1 && status != exit_ok && status != exit_simulation_failed && status != exit_interrupted) {
     ranks.abort(status);
   }

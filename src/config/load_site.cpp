@@ -880,6 +880,33 @@ std::optional<std::string> scalar_text(const toml::value& value) {
   }
 }
 
+void reject_repeated_overrides(const std::vector<std::string>& overrides) {
+  struct Given {
+    std::string path;
+    std::string raw;
+  };
+  std::vector<Given> given;
+  for (const auto& raw : overrides) {
+    const Override override = split_override(raw);
+    const auto* site_key = schema::find_site_key(override.path);
+    const auto* material_key = schema::find_material_key(override.path);
+    if (!site_key && !material_key) continue;  // load_site names it, with the closest keys
+    const std::string& alternative = site_key ? site_key->alternative : material_key->alternative;
+    for (const Given& earlier : given) {
+      if (earlier.path == override.path) {
+        throw ConfigError(override_source, 0, override.path,
+                          "given twice (--set " + earlier.raw + ", then --set " + raw + "): give each key once");
+      }
+      if (!alternative.empty() && earlier.path == alternative) {
+        throw ConfigError(override_source, 0, override.path,
+                          "given with its other spelling " + alternative + " (--set " + earlier.raw + ", then --set " +
+                              raw + "), which sets the same value: give one of the two");
+      }
+    }
+    given.push_back({override.path, raw});
+  }
+}
+
 SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::string>& overrides) {
   // Overrides are checked first: a typo in --set is reported whatever the files say.
   std::vector<Entry> site_overrides;

@@ -169,6 +169,12 @@ inline double step_cell_size(const SiteConfig& site) { return site.step.width() 
 // Throws ConfigError.
 SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::string>& overrides = {});
 
+// The overrides a user typed (runout run, check and study's --set) name each key once, in one of
+// its spellings: a key given twice, or in both spellings (step.width_m and step.aspect_ratio), is
+// a ConfigError naming both. load_site itself lets a later override replace an earlier one, which
+// a study uses to lay the command line's --set over each case's.
+void reject_repeated_overrides(const std::vector<std::string>& overrides);
+
 // Every effective value of the site and its materials, one "key = value" line each, keys sorted,
 // reals in SI with 12 significant digits, file paths left out: what config_hash digests, and what
 // an output may store to say exactly which configuration made it.

@@ -161,5 +161,25 @@ std::string override_name(const ::testing::TestParamInfo<BadOverride>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Overrides, BadOverrideThroughCommandLine, ::testing::ValuesIn(bad_overrides), override_name);
 
+TEST(RepeatedOverride, EveryCommandRefusesAKeyTypedTwiceAndWritesNothing) {
+  ScratchFolder scratch("repeated_set");
+  const std::string site = test_data("sites/tiny_step").string();
+  const std::vector<std::string> twice = {"--set", "step.height_m=0.4", "--set", "step.height_m=0.3"};
+  const std::string expected =
+      "error: <--set>: key 'step.height_m': given twice (--set step.height_m=0.4, then --set step.height_m=0.3)";
+  const auto with = [&](std::vector<std::string> arguments) {
+    arguments.insert(arguments.end(), twice.begin(), twice.end());
+    return run_runout(arguments, scratch.path());
+  };
+  for (const ProcessResult& result :
+       {with({"check", site}), with({"run", site, "-o", (scratch / "out").string(), "-q"}),
+        with({"study", test_data("studies/validation_ci.toml").string(), "-o", (scratch / "study").string()})}) {
+    EXPECT_EQ(result.exit_status, exit_bad_input) << result.err;
+    EXPECT_NE(result.err.find(expected), std::string::npos) << result.err;
+  }
+  EXPECT_FALSE(fs::exists(scratch / "out"));
+  EXPECT_FALSE(fs::exists(scratch / "study"));
+}
+
 }  // namespace
 }  // namespace runout::app

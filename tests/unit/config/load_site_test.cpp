@@ -271,6 +271,37 @@ TEST(Overrides, BadValuesAreReportedAgainstTheCommandLine) {
   EXPECT_NE(std::string(bad_choice.what()).find("did you mean \"linear\"?"), std::string::npos) << bad_choice.what();
 }
 
+// The user's own --set list: what load_site would silently settle by taking the later value.
+ConfigError repeated_error(const std::vector<std::string>& overrides) {
+  try {
+    reject_repeated_overrides(overrides);
+  } catch (const ConfigError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "accepted a repeated key";
+  return ConfigError("", 0, "", "");
+}
+
+TEST(Overrides, AKeyTypedTwiceOrInBothSpellingsIsAnErrorNamingBoth) {
+  const ConfigError twice = repeated_error({"step.height_m=0.6", "grid.cell_size_m=0.01", "step.height_m = 0.7"});
+  EXPECT_EQ(twice.file(), fs::path("<--set>"));
+  EXPECT_EQ(twice.key(), "step.height_m");
+  EXPECT_STREQ(twice.what(),
+               "<--set>: key 'step.height_m': given twice (--set step.height_m=0.6, then --set step.height_m = 0.7): "
+               "give each key once");
+  const ConfigError spellings = repeated_error({"step.width_m=0.3", "step.aspect_ratio=3"});
+  EXPECT_EQ(spellings.key(), "step.aspect_ratio");
+  EXPECT_NE(std::string(spellings.what()).find("its other spelling step.width_m"), std::string::npos) << spellings.what();
+  const ConfigError material = repeated_error({"material.unit_weight_kN_m3=19", "material.density_kg_m3=1900"});
+  EXPECT_NE(std::string(material.what()).find("its other spelling material.unit_weight_kN_m3"), std::string::npos)
+      << material.what();
+  // Distinct keys pass; an unknown key is left to load_site, which names it with the closest keys.
+  EXPECT_NO_THROW(reject_repeated_overrides({"step.height_m=0.6", "step.width_m=0.3", "material.density_kg_m3=1900"}));
+  EXPECT_NO_THROW(reject_repeated_overrides({"grid.cel_size_m=0.01", "grid.cel_size_m=0.02"}));
+  // load_site itself still lets the later value win: a study lays the command line's over a case's.
+  EXPECT_NEAR(load_site(minimal_site, {"step.height_m=0.6", "step.height_m=0.4"}).step.height, 0.4, tight);
+}
+
 // ---- configuration hash ----
 
 const char* const spelled_out_site = R"(# A site written out in full.
