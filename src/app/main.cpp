@@ -21,11 +21,18 @@ int main(int argc, char** argv) {
   CLI::App cli{"runout: rock avalanches and granular flows on a fixed grid with material points (MPM)"};
   cli.set_version_flag("--version", version_text());
   cli.require_subcommand(1);
+  // An empty SITE or folder is more often an unset shell variable (-o "$OUT") than a wish: refused
+  // (status 2), where -o "" would otherwise fall back on the default folder.
+  const CLI::Validator named(
+      [](const std::string& value) {
+        return value.empty() ? std::string("an empty name (an unset shell variable?)") : std::string();
+      },
+      "", "NAMED");
 
   RunOptions run;
   auto* run_command = cli.add_subcommand("run", "Simulate a site and write its outputs");
-  run_command->add_option("SITE", run.site, "Site folder (holding site.toml) or a .toml file")->required();
-  auto* output_option = run_command->add_option("-o,--output", run.output, "Output folder (default: out/<site name>)");
+  run_command->add_option("SITE", run.site, "Site folder (holding site.toml) or a .toml file")->required()->check(named);
+  auto* output_option = run_command->add_option("-o,--output", run.output, "Output folder (default: out/<site name>)")->check(named);
   run_command->add_option("--set", run.overrides, "Override a site key: KEY=VALUE, e.g. step.height_m=1.0")
       ->take_all();
   auto* overwrite_flag = run_command->add_flag("--overwrite", run.overwrite, "Replace the outputs of an earlier run in OUT");
@@ -34,20 +41,23 @@ int main(int argc, char** argv) {
                    "Continue the interrupted run whose outputs are in OUT from OUT/checkpoint.h5 (give the same "
                    "SITE and --set options)")
       ->type_name("OUT")
+      ->check(named)
       ->excludes(output_option)
       ->excludes(overwrite_flag);
   run_command->add_flag("-q,--quiet", run.quiet, "No progress on stderr");
 
   CheckOptions check;
   auto* check_command = cli.add_subcommand("check", "Validate a site and print what would run");
-  check_command->add_option("SITE", check.site, "Site folder (holding site.toml) or a .toml file")->required();
+  check_command->add_option("SITE", check.site, "Site folder (holding site.toml) or a .toml file")->required()->check(named);
   check_command->add_option("--set", check.overrides, "Override a site key: KEY=VALUE")->take_all();
 
   StudyOptions study;
   auto* study_command = cli.add_subcommand(
       "study", "Run every case of a study file (resumable; parallel under mpirun) and tabulate them");
-  study_command->add_option("STUDY", study.study, "Study file (.toml): a site and the groups of cases")->required();
-  study_command->add_option("-o,--output", study.output, "Output folder (default: out/<study name>)");
+  study_command->add_option("STUDY", study.study, "Study file (.toml): a site and the groups of cases")
+      ->required()
+      ->check(named);
+  study_command->add_option("-o,--output", study.output, "Output folder (default: out/<study name>)")->check(named);
   study_command->add_option("--group", study.groups, "Run only this group (repeatable)")->take_all();
   study_command->add_option("--set", study.overrides, "Override a site key in every case: KEY=VALUE")->take_all();
   study_command->add_flag("--list", study.list, "Print the cases, their ranks, costs and state; run nothing");

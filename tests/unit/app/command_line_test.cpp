@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "unit/app/runout_process.hpp"
 
@@ -83,6 +85,27 @@ TEST(CommandLine, RunWithoutSiteIsBadUse) {
   const ProcessResult result = run_runout({"run"}, scratch.path());
   EXPECT_EQ(result.exit_status, 2);
   EXPECT_NE(result.err.find("SITE"), std::string::npos) << result.err;
+  EXPECT_EQ(snapshot(scratch.path()), before);
+}
+
+TEST(CommandLine, AnEmptyNameIsBadUseNotTheDefaultFolder) {
+  // -o "$OUT" with OUT unset: without the check, run wrote to out/<site name> in the working folder.
+  ScratchFolder scratch("empty_name");
+  const std::string site = test_data("sites/tiny_step").string();
+  const auto before = snapshot(scratch.path());
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"run", site, "-o", ""}, "--output"},
+      {{"run", site, "--resume", ""}, "--resume"},
+      {{"run", ""}, "SITE"},
+      {{"check", ""}, "SITE"},
+      {{"study", ""}, "STUDY"},
+      {{"study", test_data("studies/validation_ci.toml").string(), "-o", ""}, "--output"},
+  };
+  for (const auto& [arguments, option] : cases) {
+    const ProcessResult result = run_runout(arguments, scratch.path());
+    EXPECT_EQ(result.exit_status, 2) << option;
+    EXPECT_NE(result.err.find(option + ": an empty name (an unset shell variable?)"), std::string::npos) << result.err;
+  }
   EXPECT_EQ(snapshot(scratch.path()), before);
 }
 
