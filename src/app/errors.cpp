@@ -35,6 +35,15 @@ int guarded(const std::function<int()>& command) {
   }
 }
 
+void create_output_folder(const std::filesystem::path& folder) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) {
+    throw InputError("cannot create the output folder " + folder.string() + ": " + error.message() +
+                     " (choose another -o)");
+  }
+}
+
 std::string version_text() { return std::string(RUNOUT_VERSION) + " (" + git_revision() + ")"; }
 
 std::string join_arguments(int argc, char** argv) {

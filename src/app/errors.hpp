@@ -1,5 +1,6 @@
 #pragma once
 // How the command line turns exceptions into messages and exit statuses.
+#include <filesystem>
 #include <functional>
 #include <stdexcept>
 
@@ -10,6 +11,10 @@ class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Creates `folder` and its parents. One that cannot be created (no permission, a read-only file
+// system, a parent that is a file) is bad input, an InputError naming the folder and the reason.
+void create_output_folder(const std::filesystem::path& folder);
 
 // Runs a command, printing "error: ..." for any exception, with exit status 2 for bad input
 // (config, geometry, command line), 3 for a failed simulation and 1 for anything else.

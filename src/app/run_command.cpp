@@ -93,7 +93,7 @@ void prepare_output_folder(const fs::path& folder, bool overwrite) {
       }
     }
   }
-  fs::create_directories(folder);
+  create_output_folder(folder);
 }
 
 class Progress {

@@ -342,7 +342,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     if (ranks.rank() == 0) print_plan(study, cases, folder);
     return exit_ok;
   }
-  if (ranks.rank() == 0) fs::create_directories(folder / "cases");
+  if (ranks.rank() == 0) create_output_folder(folder / "cases");
   ranks.barrier();
 
   int status = exit_ok;

@@ -95,6 +95,23 @@ TEST_F(OutputFolder, AFileInPlaceOfTheFolderIsRefused) {
   EXPECT_EQ(read_whole_file(output), "not a folder\n");
 }
 
+TEST_F(OutputFolder, AFolderThatCannotBeCreatedIsBadInputNamedWithTheReason) {
+  // -o under a file: no permission is needed to fail (the suite runs as root in CI), and the
+  // reason is the system's (ENOTDIR). It was a raw filesystem_error with exit status 1.
+  write_whole_file(scratch / "a_file", "x\n");
+  const fs::path below = scratch / "a_file" / "out";
+  for (const std::string command : {"run", "study"}) {
+    const std::string input =
+        command == "run" ? site : test_data("studies/validation_ci.toml").string();
+    const ProcessResult result = run_runout({command, input, "-o", below.string()}, scratch.path());
+    EXPECT_EQ(result.exit_status, exit_bad_input) << command;
+    EXPECT_NE(result.err.find("error: cannot create the output folder " + below.string()), std::string::npos)
+        << result.err;
+    EXPECT_NE(result.err.find("Not a directory (choose another -o)"), std::string::npos) << result.err;
+  }
+  EXPECT_EQ(read_whole_file(scratch / "a_file"), "x\n");
+}
+
 TEST_F(OutputFolder, WithoutOutputOptionTheRunGoesToOutSlashSiteName) {
   // --help: "Output folder (default: out/<site name>)", relative to the working folder; the site's
   // name is its folder's, tiny_step.
