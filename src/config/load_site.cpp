@@ -880,6 +880,11 @@ std::optional<std::string> scalar_text(const toml::value& value) {
   }
 }
 
+std::string override_key(const std::string& override) {
+  const auto equals = override.find('=');
+  return equals == std::string::npos ? std::string() : trim(override.substr(0, equals));
+}
+
 void reject_repeated_overrides(const std::vector<std::string>& overrides) {
   struct Given {
     std::string path;

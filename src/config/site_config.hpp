@@ -175,6 +175,9 @@ SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::s
 // a study uses to lay the command line's --set over each case's.
 void reject_repeated_overrides(const std::vector<std::string>& overrides);
 
+// The key of "KEY=VALUE", without the blanks around it ("" when there is no '=').
+std::string override_key(const std::string& override);
+
 // Every effective value of the site and its materials, one "key = value" line each, keys sorted,
 // reals in SI with 12 significant digits, file paths left out: what config_hash digests, and what
 // an output may store to say exactly which configuration made it.

@@ -155,6 +155,21 @@ class StudyReader {
     }
     const auto zip = varied(group, "zip", prefix);
     const auto cross = varied(group, "cross", prefix);
+    // A key set in two places would be settled silently by the later (cross over zip over set).
+    std::vector<std::pair<std::string, std::string>> places;  // key, the table that sets it
+    const auto place = [&](const std::string& key, const std::string& where, const toml::value& at) {
+      for (const auto& [earlier, earlier_where] : places) {
+        if (earlier == key) {
+          fail(at, prefix + "." + where,
+               "sets '" + key + "', which " + (earlier_where == where ? "it already sets" : prefix + "." + earlier_where + " sets") +
+                   ": give each key of a group in one place");
+        }
+      }
+      places.emplace_back(key, where);
+    };
+    for (const std::string& override : common) place(override_key(override), "set", group.at("set"));
+    for (const auto& [key, values] : zip) place(key, "zip", group.at("zip"));
+    for (const auto& [key, values] : cross) place(key, "cross", group.at("cross"));
     std::size_t n_zip = zip.empty() ? 1 : zip.front().second.size();
     for (const auto& [key, values] : zip) {
       if (values.size() != n_zip) {

@@ -194,6 +194,14 @@ TEST(Study, BadStudiesAreRefusedWithStatusTwoAndNothingWritten) {
       {"folder name", "[study]\nname = \"../up\"\n" + site + group, {}, "bad.toml:2: key 'study.name'"},
       {"syntax", "[study\nname = \"s\"\n", {}, "bad.toml:1"},
       {"unknown group", "[study]\nname = \"s\"\n" + site + group, {"--group", "h"}, "has no group 'h'; its groups: g"},
+      // The later would win silently: the cross's 0.05 over the set's 0.025.
+      {"key in set and cross", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\nset = [\" grid.cell_size_m = 0.025\"]\n" +
+       "[group.cross]\n\"grid.cell_size_m\" = [0.05]\n", {},
+       "bad.toml:7: key 'group(g).cross': sets 'grid.cell_size_m', which group(g).set sets: give each key of a group in one place"},
+      {"key twice in set", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\nset = [\"step.height_m=0.4\", \"step.height_m=0.3\"]\n" +
+       group.substr(group.find("[group.zip]")), {}, "sets 'step.height_m', which it already sets"},
+      {"key in zip and cross", "[study]\nname = \"s\"\n" + site + group + "[group.cross]\n\"grid.cell_size_m\" = [0.05]\n", {},
+       "key 'group(g).cross': sets 'grid.cell_size_m', which group(g).zip sets"},
   };
   for (const auto& study : bad) {
     ScratchFolder scratch("bad_study");
