@@ -571,14 +571,23 @@ struct Override {
   std::string text;
 };
 
+}  // namespace
+
+std::string override_key(const std::string& override) {
+  const auto equals = override.find('=');
+  return equals == std::string::npos ? std::string() : trim(override.substr(0, equals));
+}
+
+namespace {
+
 Override split_override(const std::string& raw) {
-  const auto equals = raw.find('=');
-  if (equals == std::string::npos || trim(raw.substr(0, equals)).empty()) {
+  const std::string key = override_key(raw);
+  if (key.empty()) {
     throw ConfigError(override_source, 0, "",
                       "expected key=value (e.g. grid.cell_size_m=0.01 or material.friction_angle_deg=25), got '" +
                           excerpt(raw) + "'");
   }
-  return {trim(raw.substr(0, equals)), trim(raw.substr(equals + 1))};
+  return {key, trim(raw.substr(raw.find('=') + 1))};
 }
 
 // The text after '=' read as a TOML value (so 0.01, 2, true and "linear" mean what they mean in
@@ -878,11 +887,6 @@ std::optional<std::string> scalar_text(const toml::value& value) {
     default:
       return std::nullopt;
   }
-}
-
-std::string override_key(const std::string& override) {
-  const auto equals = override.find('=');
-  return equals == std::string::npos ? std::string() : trim(override.substr(0, equals));
 }
 
 void reject_repeated_overrides(const std::vector<std::string>& overrides) {
