@@ -33,6 +33,10 @@ def finished_cases(study, group):
     return cases
 
 
+def shown(value):
+    return "-" if value is None else f"{value:.4g}"
+
+
 def relative(after, before):
     return (after - before) / abs(before) if before else float("nan")
 
@@ -61,9 +65,12 @@ def main():
             continue
         row = [name]
         for key, _ in QUANTITIES:
+            if b[key] is None or a[key] is None:  # t_fin of a front that never stopped: null
+                row += [shown(b[key]), shown(a[key]), "-"]
+                continue
             d = relative(a[key], b[key])
             differences[key].append(abs(d))
-            row += [f"{b[key]:.4g}", f"{a[key]:.4g}", f"{100 * d:+.2f} %"]
+            row += [shown(b[key]), shown(a[key]), f"{100 * d:+.2f} %"]
         row += [f"{100 * b['volume_relative_change']:+.2f} %", f"{100 * a['volume_relative_change']:+.2f} %",
                 str(b["n_steps"]), str(a["n_steps"])]
         print("| " + " | ".join(row) + " |")
