@@ -31,8 +31,11 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   auto* run_command = cli.add_subcommand("run", "Simulate a site and write its outputs");
-  run_command->add_option("SITE", run.site, "Site folder (holding site.toml) or a .toml file")->required()->check(named);
-  auto* output_option = run_command->add_option("-o,--output", run.output, "Output folder (default: out/<site name>)")->check(named);
+  run_command->add_option("SITE", run.site, "Site folder (holding site.toml) or a .toml file")
+      ->required()
+      ->check(named);
+  auto* output_option =
+      run_command->add_option("-o,--output", run.output, "Output folder (default: out/<site name>)")->check(named);
   run_command->add_option("--set", run.overrides, "Override a site key: KEY=VALUE, e.g. step.height_m=1.0")
       ->take_all();
   auto* overwrite_flag = run_command->add_flag("--overwrite", run.overwrite, "Replace the outputs of an earlier run in OUT");
@@ -48,7 +51,9 @@ int main(int argc, char** argv) {
 
   CheckOptions check;
   auto* check_command = cli.add_subcommand("check", "Validate a site and print what would run");
-  check_command->add_option("SITE", check.site, "Site folder (holding site.toml) or a .toml file")->required()->check(named);
+  check_command->add_option("SITE", check.site, "Site folder (holding site.toml) or a .toml file")
+      ->required()
+      ->check(named);
   check_command->add_option("--set", check.overrides, "Override a site key: KEY=VALUE")->take_all();
 
   StudyOptions study;

@@ -160,9 +160,8 @@ class StudyReader {
     const auto place = [&](const std::string& key, const std::string& where, const toml::value& at) {
       for (const auto& [earlier, earlier_where] : places) {
         if (earlier == key) {
-          fail(at, prefix + "." + where,
-               "sets '" + key + "', which " + (earlier_where == where ? "it already sets" : prefix + "." + earlier_where + " sets") +
-                   ": give each key of a group in one place");
+          const std::string other = earlier_where == where ? "it already sets" : prefix + "." + earlier_where + " sets";
+          fail(at, prefix + "." + where, "sets '" + key + "', which " + other + ": give each key of a group in one place");
         }
       }
       places.emplace_back(key, where);
