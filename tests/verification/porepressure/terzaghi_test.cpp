@@ -22,12 +22,14 @@
 //   U       at T_v = 0.1: 4.84e-4, 1.13e-4, 2.78e-5;  at 0.5: 1.05e-3, 2.66e-4, 6.66e-5
 // Every error falls by 3.9 to 4.3 per refinement. The test runs N = 10, 20, 40 and asserts
 // (1) each ratio e(N=20) / e(N=40) lies in [3.5, 4.5], i.e. second order in h (1.8 to 2.2), and
-// (2) each error at N = 40 stays below 1.5 times its Richardson prediction e(N=20) / 4 from the
-// study, rounded up: the tolerances in the table below.
+// (2) at every N, the solve equals the discrete problem's own exact solution (discrete_head,
+// below: its modes in closed form), so that the error against the series is the discretisation's
+// alone, not the solver's (measured 2e-11 of u0 at N = 40, both capacity matrices).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -70,8 +72,57 @@ struct ConsolidationErrors {
   // Index 0 at T_v = 0.1, index 1 at T_v = 0.5.
   double profile[2] = {0.0, 0.0};
   double degree[2] = {0.0, 0.0};
+  double from_discrete[2] = {0.0, 0.0};  // max nodal |u - discrete_head| / u0
   int max_iterations = 0;
 };
+
+// The exact solution of the discrete problem the test solves, by its modes. On a column one cell
+// wide a field uniform across it reduces the Q1 matrices to the 1-D linear element's (the x-factor
+// of K vanishes on it, that of M sums to half the width a node). With the nodes k = 0 (the
+// undrained bottom) to N (the drained top, u = 0), h = H / N, the vectors phi_j(k) = cos(theta_j k),
+// theta_j = (2j + 1) pi / (2N), j < N, vanish at the top and solve K phi = lambda M phi row by row,
+// interior and bottom alike:
+//   consistent M: lambda_j = 6 (1 - cos theta_j) / (h^2 (2 + cos theta_j)),
+//   lumped M:     lambda_j = 2 (1 - cos theta_j) / h^2,
+// with K in units of the conductivity and M of the storage. Backward Euler multiplies mode j by
+// 1 / (1 + c_v dt lambda_j) a step, and u0 = 1 at every node but the top is sum_j a_j phi_j with
+// a_j = phi_j' M u0 / phi_j' M phi_j (the modes are M-orthogonal, their eigenvalues distinct).
+std::vector<double> discrete_head(int n_cells, double time_step, int steps, CapacityMatrix capacity_kind) {
+  const double h = layer_thickness / n_cells;
+  const bool lumped = capacity_kind == CapacityMatrix::lumped;
+  // The 1-D M on the free nodes 0..N-1 (a common factor dropped), applied to a vector.
+  const auto times_m = [&](const std::vector<double>& v) {
+    std::vector<double> out(n_cells, 0.0);
+    for (int k = 0; k < n_cells; ++k) {
+      const double above = k + 1 < n_cells ? v[k + 1] : 0.0;  // the top node is held at 0
+      if (lumped) {
+        out[k] = (k == 0 ? 0.5 : 1.0) * v[k];
+      } else {
+        out[k] = (k == 0 ? 2.0 : 4.0) * v[k] + above + (k > 0 ? v[k - 1] : 0.0);
+      }
+    }
+    return out;
+  };
+  const std::vector<double> ones(n_cells, 1.0);
+  const std::vector<double> m_ones = times_m(ones);
+  std::vector<double> head(n_cells + 1, 0.0);
+  for (int j = 0; j < n_cells; ++j) {
+    const double theta = std::numbers::pi * (2 * j + 1) / (2.0 * n_cells);
+    std::vector<double> phi(n_cells);
+    for (int k = 0; k < n_cells; ++k) phi[k] = std::cos(theta * k);
+    const std::vector<double> m_phi = times_m(phi);
+    double projection = 0.0, norm = 0.0;
+    for (int k = 0; k < n_cells; ++k) {
+      projection += phi[k] * m_ones[k];
+      norm += phi[k] * m_phi[k];
+    }
+    const double c = std::cos(theta);
+    const double lambda = lumped ? 2.0 * (1.0 - c) / (h * h) : 6.0 * (1.0 - c) / (h * h * (2.0 + c));
+    const double decay = std::pow(1.0 / (1.0 + consolidation_coefficient * time_step * lambda), steps);
+    for (int k = 0; k < n_cells; ++k) head[k] += projection / norm * decay * phi[k];
+  }
+  return head;
+}
 
 ConsolidationErrors consolidate(int n_cells, int steps_per_tenth, CapacityMatrix capacity_kind) {
   const double cell_size = layer_thickness / n_cells;
@@ -127,6 +178,12 @@ ConsolidationErrors consolidate(int n_cells, int steps_per_tenth, CapacityMatrix
       }
       const double degree = 1.0 - integral / layer_thickness;
       errors.degree[which] = std::abs(degree - series_degree_of_consolidation(time_factor));
+      const std::vector<double> exact = discrete_head(n_cells, time_step, step, capacity_kind);
+      for (int k = 0; k <= n_cells; ++k) {
+        for (int i = 0; i < 2; ++i) {
+          errors.from_discrete[which] = std::max(errors.from_discrete[which], std::abs(head[grid.node(i, k)] - exact[k]));
+        }
+      }
     }
   }
   return errors;
@@ -135,10 +192,16 @@ ConsolidationErrors consolidate(int n_cells, int steps_per_tenth, CapacityMatrix
 struct TerzaghiCase {
   CapacityMatrix capacity_kind;
   const char* name;
-  // Tolerances at N = 40: 1.5 e(N=20) / 4 from the study in the header, rounded up.
-  double profile_tolerance[2];
-  double degree_tolerance[2];
 };
+
+// The solve against the discrete problem's exact solution: CG stops at a relative residual of
+// 1e-12, which leaves a relative error of at most cond(A) 1e-12 a step. A = C M / dt + K has
+// cond(A) <= cond(M) (1 + c_v dt lambda_max): cond(M) <= 9 (the Q1 mass matrix's, 3 a direction;
+// 1 lumped) and c_v dt lambda_max = 12 c_v dt / h^2 = 4.8 at every N of the study (dt ~ h^2;
+// 4 c_v dt / h^2 = 1.6 lumped). Backward Euler does not amplify an earlier step's error, so after at
+// most 5 x 400 steps the error is below 2000 x 9 x 5.8 x 1e-12 = 1.1e-7 of u0, against
+// discretisation errors of 1e-5 to 1e-3.
+constexpr double solver_tolerance = 1.1e-7;
 
 class TerzaghiConsolidation : public testing::WithParallelEnvironment,
                               public ::testing::WithParamInterface<TerzaghiCase> {};
@@ -152,8 +215,9 @@ TEST_P(TerzaghiConsolidation, MatchesSeriesSolutionWithSecondOrderConvergence) {
   const char* time_names[2] = {"T_v = 0.1", "T_v = 0.5"};
   for (int which = 0; which < 2; ++which) {
     const std::string at = time_names[which];
-    EXPECT_LE(fine.profile[which], parameters.profile_tolerance[which]) << "profile at " << at;
-    EXPECT_LE(fine.degree[which], parameters.degree_tolerance[which]) << "U at " << at;
+    for (const ConsolidationErrors* errors : {&coarse, &medium, &fine}) {
+      EXPECT_LE(errors->from_discrete[which], solver_tolerance) << "discrete solution at " << at;
+    }
 
     const double profile_ratio = medium.profile[which] / fine.profile[which];
     const double degree_ratio = medium.degree[which] / fine.degree[which];
@@ -169,17 +233,17 @@ TEST_P(TerzaghiConsolidation, MatchesSeriesSolutionWithSecondOrderConvergence) {
     RecordProperty("degree_error_n40" + suffix, std::to_string(fine.degree[which]));
     RecordProperty("profile_ratio" + suffix, std::to_string(profile_ratio));
     RecordProperty("degree_ratio" + suffix, std::to_string(degree_ratio));
+    char from_discrete[32];
+    std::snprintf(from_discrete, sizeof from_discrete, "%.3g", fine.from_discrete[which]);
+    RecordProperty("from_discrete_n40" + suffix, from_discrete);
   }
   RecordProperty("max_cg_iterations_n40", fine.max_iterations);
 }
 
-// Tolerances: consistent, profile 1.5 * 7.26e-4 / 4 = 2.7e-4, 1.5 * 1.38e-4 / 4 = 5.2e-5;
-// U 1.5 * 4.85e-4 / 4 = 1.8e-4, 1.5 * 3.34e-5 / 4 = 1.3e-5. Lumped, profile 1.5 * 1.44e-3 / 4 =
-// 5.4e-4, 1.5 * 6.07e-4 / 4 = 2.3e-4; U 1.5 * 1.13e-4 / 4 = 4.3e-5, 1.5 * 2.66e-4 / 4 = 1.0e-4.
 INSTANTIATE_TEST_SUITE_P(
     Porepressure, TerzaghiConsolidation,
-    ::testing::Values(TerzaghiCase{CapacityMatrix::consistent, "consistent", {2.7e-4, 5.2e-5}, {1.8e-4, 1.3e-5}},
-                      TerzaghiCase{CapacityMatrix::lumped, "lumped", {5.4e-4, 2.3e-4}, {4.3e-5, 1.0e-4}}),
+    ::testing::Values(TerzaghiCase{CapacityMatrix::consistent, "consistent"},
+                      TerzaghiCase{CapacityMatrix::lumped, "lumped"}),
     [](const ::testing::TestParamInfo<TerzaghiCase>& info) { return std::string(info.param.name); });
 
 }  // namespace
