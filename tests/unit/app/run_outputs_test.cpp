@@ -363,6 +363,8 @@ TEST_F(TinyRun, PointFramesHoldEveryFieldOfEveryPoint) {
       double x_now[3], x_start[3];
       frames[k]->GetPoint(p, x_now);
       first->GetPoint(p, x_start);
+      // The written displacement is x - x0 in double; positions are below 2 m, so one subtraction
+      // rounds by at most 2.2e-16 x 2 m: 1e-14 m leaves a factor 20.
       ASSERT_NEAR(displacement->GetComponent(p, 0), x_now[0] - x_start[0], 1e-14);
       ASSERT_NEAR(displacement->GetComponent(p, 2), x_now[2] - x_start[2], 1e-14);
     }

@@ -12,6 +12,7 @@ namespace {
 TEST(LinearElastic, ModuliFromYoungAndPoisson) {
   // E = 26 MPa, nu = 0.3: G = E / 2.6 = 10 MPa, K = E / 1.2 = 21.667 MPa, lambda = 15 MPa,
   // M = K + 4G/3 = E (1 - nu) / ((1 + nu)(1 - 2 nu)) = 35 MPa.
+  // Tolerances: 1e-6 Pa on moduli of 1e7 Pa is 1e-13 relative, a few roundings of the divisions.
   const ConstitutiveModel model = LinearElastic{26e6, 0.3};
   EXPECT_NEAR(shear_modulus(model), 10e6, 1e-6);
   EXPECT_NEAR(bulk_modulus(model), 26e6 / 1.2, 1e-6);
@@ -22,7 +23,9 @@ TEST(LinearElastic, ModuliFromYoungAndPoisson) {
 
 TEST(LinearElastic, UniaxialStrainAndShear) {
   // eps_zz = e alone: sigma_zz = (lambda + 2G) e, sigma_xx = sigma_yy = lambda e.
-  // Tensor shear eps_xz = g: sigma_xz = 2 G g. (lambda = 15 MPa, G = 10 MPa.)
+  // Tensor shear eps_xz = g: sigma_xz = 2 G g. (lambda = 15 MPa, G = 10 MPa.) Tolerances: 1e-8 Pa on
+  // stresses of 1e3-4e3 Pa is 1e-11 relative, the rounding of a product and a sum; 1e-6 Pa on the
+  // tangent's 1e7 Pa as above.
   const LinearElastic model{26e6, 0.3};
   const MaterialState start{{-1e3, -2e3, 5e2, -1.5e3}, 0.25};
   const MaterialState result = update(model, start, Sym3{0.0, 1e-4, 2e-4, 0.0});

@@ -118,8 +118,12 @@ void expect_the_weak_layers_strength(double thickness_cells) {
   ::testing::Test::RecordProperty("deceleration_m_s2", std::to_string(slide.deceleration));
   const double thickness = thickness_cells * h;
   const double expected = g * std::sin(phi_b) + layer_cohesion * std::cos(phi_b) / (density * thickness);
-  // 25 %: the layer is one cell, resolved by two rows of points, and its shear band spreads into
-  // the stronger material above it (the 4h sheet decelerates 19 % faster than the layer alone would).
+  // 25 %, a bound on two numerical errors of opposite sign, not a physical range. The sheet's share
+  // within the lowest node row's support slides too freely, as the thinner sheets do (-79 %, -54 %
+  // at h/2 and h, falling with the thickness in cells: -23 % at 2h); the layer is one cell, resolved
+  // by two rows of points, and its shear band spreads into the stronger material above it, which
+  // the thicker sheet shows (+19 % at 4h). A change of the base's transfer that moves either beyond
+  // 25 % fails here.
   EXPECT_NEAR(slide.deceleration, expected, 0.25 * expected);
 }
 

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include "core/simulation.hpp"
@@ -80,6 +81,9 @@ domain::Scene scene_of(const StabilityCase& c) {
     }
   }
   if (c.top_cells > 0) scene.grid.n_cells_z = static_cast<int>(std::lround(height / h)) + c.top_cells;
+  // The guard on created energy is off: it would stop the run at solver.energy_rise_limit, so the
+  // test's own measure of the same quantity could never be the check that fails.
+  scene.config.solver.energy_rise_limit = std::numeric_limits<double>::infinity();
   return scene;
 }
 
@@ -130,8 +134,6 @@ void run_case(const StabilityCase& c, Extremes& worst) {
   // plus the contact and transfer dissipations (Energies: residual = K0 - (K + P + W_int +
   // D_contact + D_transfer)), so the guard's measure is -residual - D_contact - D_transfer,
   // asserted here from energies() alone.
-  const double rise_limit = 0.01;
-  ASSERT_EQ(scene.config.solver.energy_rise_limit, rise_limit);
 
   const auto& geometry = simulation.grid().geometry;
   try {
@@ -200,8 +202,8 @@ void run_case(const StabilityCase& c, Extremes& worst) {
 class Stability : public ::testing::TestWithParam<StabilityCase> {};
 
 // The guards' own measures: the automatic step, finite values, every point kept, no guard
-// tripped (run_case), and no energy created beyond solver.energy_rise_limit (1 %) of the energy
-// at release.
+// tripped (run_case), and no energy created beyond 1 % of the energy at release: the default of
+// solver.energy_rise_limit, whose guard is off in these runs (scene_of) so that this is the check.
 TEST_P(Stability, AutomaticStepIsStableAndCreatesNoEnergy) {
   Extremes worst;
   run_case(GetParam(), worst);

@@ -58,7 +58,7 @@ TEST(WeakLayer, BandWeakensWhateverIsInItAndCarriedLayerKeepsItsMaterial) {
   for (const auto kind : {config::LayerKind::band, config::LayerKind::material}) {
     SCOPED_TRACE(kind == config::LayerKind::band ? "band" : "material");
     const domain::Scene scene = domain::build_scene(weak_layer_site(kind));
-    ASSERT_NEAR(scene.weak_layer.top, cell, 1e-12);
+    ASSERT_NEAR(scene.weak_layer.top, cell, 1e-12);  // one cell; 1e-12 m is the rounding of the grid's sums
     core::Simulation simulation(scene);
     simulation.form_initial_state();
     // At release both are the lowest cell's points: 2 rows of 2 x 6 lattice points.

@@ -50,6 +50,8 @@ TEST(LoadingPaths, UnconfinedPlaneStrainCompression) {
     const UpdateWithTangent result = lateral_stress_free_step(model, state, step, 1e-9);
     eps_zz += step;
     state = result.state;
+    // The driver iterates until |sigma_xx| <= 1e-9 Pa; the closed forms then hold to 1e-9 of the
+    // strength (69 kPa), which that residual and 400 steps of round-off (1e-13 relative) stay under.
     ASSERT_NEAR(state.sigma.xx, 0.0, 1e-9);
     if (eps_zz > yield_strain) {
       EXPECT_EQ(result.region, ReturnRegion::elastic) << "eps_zz " << eps_zz;

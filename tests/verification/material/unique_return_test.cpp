@@ -113,6 +113,9 @@ TEST(UniqueReturn, RegionsTileStressSpaceForValidMaterials) {
     std::sort(trial.data(), trial.data() + 3, std::greater<>());
     if (strength.f(trial, 0, 2) <= 0.0 && trial[0] <= strength.tension) continue;
     ++n_plastic;
+    // The enumeration's tolerance (feasibility, sign of the multipliers): 1e-9 of the stress scale,
+    // far above the round-off of a 3 x 3 solve (1e-15 relative) and far below any real violation.
+    // The update is then held to 1e-6 of that scale: its return is iterative where planes meet.
     const double tolerance = 1e-9 * (scale + strength.k());
     const std::vector<Eigen::Vector3d> returns = kuhn_tucker_returns(trial, strength, hooke, tolerance);
     double spread = 0.0;
