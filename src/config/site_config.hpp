@@ -51,6 +51,9 @@ struct MaterialConfig {
   double residual_friction_angle = 0.0;   // rad
   double residual_dilatancy_angle = 0.0;  // rad
   double softening_plastic_strain = 0.0;  // equivalent plastic strain at which residual is reached
+  // Cell size at which softening_plastic_strain holds, m; at cell size h the run uses
+  // softening_plastic_strain x this / h (crack band). 0 = the same strain at every h.
+  double softening_reference_cell_size = 0.0;
   double k0 = 0.0;                  // at-rest earth pressure coefficient; 0 = 1 - sin(phi)
 };
 

@@ -67,6 +67,12 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   for (config::MaterialConfig material_file : site.materials) {
     // The stiffness option: softer elastic moduli, a longer time step (solver.stiffness_scale).
     material_file.youngs_modulus *= site.solver.stiffness_scale;
+    // Softening regularised by the crack band: the strain that holds at the reference cell size,
+    // scaled to this one (docs/theory.md, "Softening").
+    if (material_file.softening && material_file.softening_reference_cell_size > 0.0) {
+      material_file.softening_plastic_strain = scaled_softening_strain(
+          material_file.softening_plastic_strain, material_file.softening_reference_cell_size, h);
+    }
     scene.materials.push_back(make_material(material_file));
   }
   Zone column;
@@ -122,7 +128,17 @@ Scene build_step_collapse(const config::SiteConfig& site) {
                              degrees(mc->friction_angle) + ", psi = " + degrees(mc->dilatancy_angle) +
                              ", tension cut-off)");
     if (mc->softening_plastic_strain > 0.0) {
-      physics.active.push_back("strain softening of phi and c");
+      const config::MaterialConfig& file = site.materials.front();
+      std::ostringstream softening;
+      softening << std::setprecision(4) << "strain softening of phi and c, residual at eps_p = "
+                << mc->softening_plastic_strain;
+      if (file.softening_reference_cell_size > 0.0) {
+        softening << " (" << file.softening_plastic_strain << " at h = " << file.softening_reference_cell_size
+                  << " m, scaled to h = " << h << " m: crack band)";
+      } else {
+        softening << " at every cell size (not regularised; material.softening.reference_cell_size_m)";
+      }
+      physics.active.push_back(softening.str());
     } else {
       physics.left_out.emplace_back("strain softening", "the material has no [material.softening]");
     }
