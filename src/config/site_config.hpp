@@ -113,7 +113,7 @@ struct SolverConfig {
   double stiffness_scale = 1.0;     // elastic moduli of every material multiplied by this
   double debug_time_step = 0.0;     // s; 0 = automatic (CFL). A forced step, for debugging only
   double time_step_floor = 1e-3;    // the run stops when the step falls below this times its first value
-  double energy_rise_limit = 0.01;  // the run stops when energy is created beyond this share of the work done
+  double energy_rise_limit = 0.01;  // the run stops when energy is created beyond this share of the energy at release
 };
 
 struct InitialConfig {

@@ -267,7 +267,7 @@ std::vector<SiteKey> make_site_keys() {
                          "The run stops when the automatic time step falls below this fraction of its value at release (speeds out of bounds)."));
   keys.push_back(real<S>("solver.energy_rise_limit", dimensionless, open(0, 1),
                          [](auto& s) -> auto& { return s.solver.energy_rise_limit; },
-                         "The run stops when the total energy rises above its initial value plus the external work by more than this fraction of the work done by gravity (energy created: an instability)."));
+                         "The run stops when the material's energy rises above its value at release plus the walls' work by more than this fraction of the total energy at release, potential counted from the grid's lowest corner (energy created: an instability)."));
   // [initial]
   keys.push_back(choice<S, InitialStress>("initial.method", {"k0", "gravity"},
                                           [](auto& s) -> auto& { return s.initial.method; },
