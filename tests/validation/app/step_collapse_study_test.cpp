@@ -2,12 +2,14 @@
 // rows 12 (a = 3.2) and 23 (a = 10) of C2009 Table 1, Coulomb base, h = 25 mm, through
 // `runout study` as a user runs the study. Checked against C2009's published values
 // (tests/data/reference/step_collapse_phi30_rigid.csv) within a bound made of two parts:
-// - the study's own tolerance on the runout, 25 % (issue 6: no row beyond 25 % of C2009), and
-// - the discretisation error of this coarse size, measured by the study's convergence groups
-//   (docs/validation.md, "Convergence"): |delta_L(25 mm) - delta_L(finest)| / delta_L(finest).
-// A run at 25 mm that lands further from C2009 than both together means the physics or numerics
-// changed, not the resolution. Mass is exact by construction (points carry it), so its change is
-// asserted to round-off.
+// - the study's own tolerance on the runout, 25 % (issue 6: no row beyond 25 % of C2009), on the
+//   converged runout, for which the finest size run stands in, and
+// - the signed discretisation error of this coarse size, measured by the study's convergence groups
+//   (docs/validation.md, "Convergence"): r = delta_L(25 mm) / delta_L(finest).
+// If the converged runout lies within 25 % of C2009's, the coarse one lies within
+// [0.75 r, 1.25 r] x C2009's. A run at 25 mm outside it means the physics or numerics changed (or
+// r did: measure it again with the convergence groups), not the resolution. Mass is exact by
+// construction (points carry it), so its change is asserted to round-off.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,10 +53,10 @@ std::map<std::string, ReferenceRow> c2009_rows() {
 
 struct Expectation {
   std::string row;
-  double discretisation_error;  // measured at h = 25 mm against the finest size (docs/validation.md)
+  double coarse_over_finest;  // r = delta_L(h = 25 mm) / delta_L(finest), docs/validation.md
 };
 
-TEST(ValidationSubset, CoarseRunoutLiesWithinC2009PlusTheMeasuredCoarseGridError) {
+TEST(ValidationSubset, CoarseRunoutLiesWithinC2009ScaledByTheMeasuredCoarseGridRatio) {
   ScratchFolder scratch("validation_ci");
   const auto result =
       run_runout({"study", test_data("studies/validation_ci.toml").string(), "-o", (scratch / "out").string()},
@@ -62,23 +64,23 @@ TEST(ValidationSubset, CoarseRunoutLiesWithinC2009PlusTheMeasuredCoarseGridError
   ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
   const auto reference = c2009_rows();
   const double study_tolerance = 0.25;
-  // The coarse size's error, measured by the study's convergence groups (docs/validation.md,
-  // "Convergence", third run, 2026-12-14; the same step as now): a = 3.2, h = 26.8 mm (L_ini / 7):
-  // delta_L = 0.667 m against 0.960 m at the finest size, 3.125 mm: 30.5 %; a = 10, h = 25 mm:
-  // 0.904 m against 1.116 m at 3.125 mm: 19.0 %. Neither sequence is in the asymptotic range, so the
-  // finest run stands in for the limit, and the bound would widen if a finer run spread further.
-  // (Before the opening of parted grains, 2026-12-13: 24.7 % and 9.6 %.)
-  const Expectation row12{"12", 0.305};
-  const Expectation row23{"23", 0.190};
+  // The coarse size's ratio to the finest, measured by the study's convergence groups
+  // (docs/validation.md, "Convergence", rerun 2026-12-21 under the current step): a = 3.2, h = 26.8 mm
+  // (L_ini / 7): delta_L = 0.6677 m against 0.9599 m at the finest size, 3.125 mm: r = 0.696;
+  // a = 10, h = 25 mm: 0.9050 m against 1.1161 m: r = 0.811. Neither sequence is in the asymptotic
+  // range, so the finest run stands in for the limit; a finer run that spread further would lower r.
+  const Expectation row12{"12", 0.6677 / 0.9599};
+  const Expectation row23{"23", 0.9050 / 1.1161};
   for (const Expectation& expected : {row12, row23}) {
     const auto metrics = nlohmann::json::parse(read_whole_file(scratch / "out" / "cases" / ("coarse_row" + expected.row) / "metrics.json"));
     const ReferenceRow& c2009 = reference.at(expected.row);
     EXPECT_DOUBLE_EQ(metrics.at("aspect_ratio").get<double>(), c2009.aspect_ratio);
     const double delta_L = metrics.at("delta_L_m").get<double>();
-    const double difference = std::abs(delta_L - c2009.delta_L) / c2009.delta_L;
     RecordProperty("row" + expected.row + "_delta_L_m", std::to_string(delta_L));
-    EXPECT_LE(difference, study_tolerance + expected.discretisation_error)
-        << "row " << expected.row << ": delta_L = " << delta_L << " m against C2009's " << c2009.delta_L << " m";
+    const double lower = (1.0 - study_tolerance) * expected.coarse_over_finest * c2009.delta_L;
+    const double upper = (1.0 + study_tolerance) * expected.coarse_over_finest * c2009.delta_L;
+    EXPECT_GE(delta_L, lower) << "row " << expected.row << ": C2009's " << c2009.delta_L << " m";
+    EXPECT_LE(delta_L, upper) << "row " << expected.row << ": C2009's " << c2009.delta_L << " m";
     EXPECT_EQ(metrics.at("stop_reason").get<std::string>(), "all material stopped") << "row " << expected.row;
     EXPECT_LT(std::abs(metrics.at("mass_relative_change").get<double>()), 1e-12);
   }
