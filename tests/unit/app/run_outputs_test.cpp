@@ -603,7 +603,10 @@ TEST(TallColumn, TheRunSaysWhenItsPointsLieInLines) {
     const double shortfall = m["volume_relative_change"].get<double>() - m["deposit_area_relative_change"].get<double>();
     const std::string warning = "the points lie in lines with empty cells between them";
     const bool warned = result.out.find(warning) != std::string::npos;
-    EXPECT_EQ(warned, shortfall > 0.05) << "points a cell " << n << ", shortfall " << shortfall << "\n" << result.out;
+    // With 2 x 2 the case has its lines (the study's run of it: 11.6 %), so the warning must come;
+    // with 3 x 3 it must not.
+    if (n == 2) ASSERT_GT(shortfall, 0.05) << "the case no longer shows points in lines: choose another";
+    EXPECT_EQ(warned, n == 2) << "points a cell " << n << ", shortfall " << shortfall << "\n" << result.out;
     EXPECT_EQ(read_whole_file(out / "run.log").find(warning) != std::string::npos, warned);
     if (n == 3) EXPECT_LT(shortfall, 0.01) << result.out;
   }
