@@ -216,10 +216,18 @@ io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteCo
   }
   const auto& saved = checkpoint.provenance;
   if (saved.config_hash != site.config_hash) {
+    // The hash covers every key's effective value, so a runout with other keys or defaults hashes
+    // the same site file differently.
+    const bool other_runout = saved.version != RUNOUT_VERSION || saved.git_revision != git_revision();
     throw InputError("cannot resume: the site's config hash " + site.config_hash + " (" + site.file.string() +
                      " with the --set options given) is not the checkpoint's " + saved.config_hash + " (" +
                      saved.site_file + ", command: " + saved.command_line +
-                     "): resume with the same site file and --set options");
+                     "): resume with the same site file and --set options" +
+                     (other_runout ? "; the checkpoint was written by runout " + saved.version + " (git " +
+                                         saved.git_revision + "), whose site keys or defaults may differ from this "
+                                         "one's (" + version_text() + "): if the site is the same, resume with that "
+                                         "runout"
+                                   : std::string()));
   }
   if (checkpoint.status == io::RunStatus::finished) {
     throw InputError("nothing to resume: the run in " + folder.string() + " has finished (" + checkpoint.stop_reason +

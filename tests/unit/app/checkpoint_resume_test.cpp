@@ -251,6 +251,26 @@ TEST_F(CheckpointResume, ResumingWithOtherSettingsIsRefusedNamingBothHashes) {
   std::smatch match;
   ASSERT_TRUE(std::regex_match(result.err, match, both_hashes)) << result.err;
   EXPECT_NE(match[1].str(), match[2].str());
+  EXPECT_EQ(result.err.find("written by runout"), std::string::npos) << "the same runout wrote it\n" << result.err;
+  EXPECT_EQ(snapshot(output), before);
+}
+
+// A checkpoint of the same format from another runout whose site keys hash the site differently
+// (a key added since, say): the refusal says which runout wrote it, so that the user does not hunt
+// for a change in a site file that did not change.
+TEST_F(CheckpointResume, AHashFromAnotherRunoutIsRefusedNamingThatRunout) {
+  ScratchFolder scratch("resume_other_runout");
+  const fs::path output = scratch / "out";
+  ASSERT_EQ(interrupted_run(output, 40).exit_status, 130);
+  io::testing::set_root_text(output / "checkpoint.h5", "git_revision", "0123456789ab");
+  io::testing::set_root_text(output / "checkpoint.h5", "config_hash", "00000000deadbeef");
+  const auto before = snapshot(output);
+  const ProcessResult result = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
+  EXPECT_EQ(result.exit_status, 2) << result.err;
+  EXPECT_NE(result.err.find("is not the checkpoint's 00000000deadbeef"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("the checkpoint was written by runout "), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("(git 0123456789ab)"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("resume with that runout"), std::string::npos) << result.err;
   EXPECT_EQ(snapshot(output), before);
 }
 
