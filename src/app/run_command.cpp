@@ -216,8 +216,8 @@ io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteCo
   }
   const auto& saved = checkpoint.provenance;
   if (saved.config_hash != site.config_hash) {
-    // The hash covers every key's effective value, so a runout with other keys or defaults hashes
-    // the same site file differently.
+    // The hash covers every key's effective value, so a runout with other defaults can hash the
+    // same site file differently (docs/sites.md, "The configuration hash").
     const bool other_runout = saved.version != RUNOUT_VERSION || saved.git_revision != git_revision();
     throw InputError("cannot resume: the site's config hash " + site.config_hash + " (" + site.file.string() +
                      " with the --set options given) is not the checkpoint's " + saved.config_hash + " (" +

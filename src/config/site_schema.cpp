@@ -383,11 +383,12 @@ std::vector<MaterialKey> make_material_keys() {
                                        [](auto& m) -> auto& { return m.softening_plastic_strain; },
                                        "Equivalent plastic strain at which the residual values are reached."),
                                Presence::optional, "required with [material.softening]"));
-  keys.push_back(real<M>("material.softening.reference_cell_size_m", metre, closed(0, 1000),
-                         [](auto& m) -> auto& { return m.softening_reference_cell_size; },
-                         "Cell size at which plastic_strain holds: at cell size h the run uses plastic_strain x "
-                         "this / h, so that a band one cell wide dissipates the same work at every h (crack band). "
-                         "0 = plastic_strain at every h, not regularised."));
+  keys.push_back(added_later(real<M>("material.softening.reference_cell_size_m", metre, closed(0, 1000),
+                                     [](auto& m) -> auto& { return m.softening_reference_cell_size; },
+                                     "Cell size h0 at which plastic_strain holds: at cell size h the run uses "
+                                     "plastic_strain h0 / h, so that a band one cell wide dissipates the same work "
+                                     "at every h (crack band). 0 = plastic_strain at every h, not regularised."),
+                             0.0));
   return keys;
 }
 

@@ -256,7 +256,7 @@ TEST_F(CheckpointResume, ResumingWithOtherSettingsIsRefusedNamingBothHashes) {
 }
 
 // A checkpoint of the same format from another runout whose site keys hash the site differently
-// (a key added since, say): the refusal says which runout wrote it, so that the user does not hunt
+// (a default changed since, say): the refusal says which runout wrote it, so that the user does not hunt
 // for a change in a site file that did not change.
 TEST_F(CheckpointResume, AHashFromAnotherRunoutIsRefusedNamingThatRunout) {
   ScratchFolder scratch("resume_other_runout");

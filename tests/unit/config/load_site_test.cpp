@@ -379,6 +379,15 @@ TEST(ConfigHash, KeyAddedLaterIsLeftOutAtItsEarlierBehaviour) {
   const SiteConfig carried = load_site(minimal_site, {"base.model=weak_layer", "base.layer_kind=material"});
   EXPECT_NE(canonical_dump(carried).find("base.layer_kind = \"material\"\n"), std::string::npos);
   EXPECT_NE(carried.config_hash, load_site(minimal_site, {"base.model=weak_layer"}).config_hash);
+  // material.softening.reference_cell_size_m likewise: 0 is the softening before the key (not scaled).
+  const std::vector<std::string> softening = {"step.material=arvel_slide_mass"};
+  const SiteConfig slide = load_site(minimal_site, softening);
+  EXPECT_EQ(canonical_dump(slide).find("reference_cell_size_m"), std::string::npos);
+  std::vector<std::string> scaled = softening;
+  scaled.push_back("material.softening.reference_cell_size_m=0.5");
+  const std::string line = "materials[0].material.softening.reference_cell_size_m = 0.5\n";
+  EXPECT_NE(canonical_dump(load_site(minimal_site, scaled)).find(line), std::string::npos);
+  EXPECT_NE(load_site(minimal_site, scaled).config_hash, slide.config_hash);
 }
 
 // ---- ConfigError ----

@@ -69,6 +69,8 @@ TEST(ValidationSubset, CoarseRunoutLiesWithinC2009ScaledByTheMeasuredCoarseGridR
   // (L_ini / 7): delta_L = 0.6677 m against 0.9599 m at the finest size, 3.125 mm: r = 0.696;
   // a = 10, h = 25 mm: 0.9050 m against 1.1161 m: r = 0.811. Neither sequence is in the asymptotic
   // range, so the finest run stands in for the limit; a finer run that spread further would lower r.
+  // Row 12 lies 1.6 % below its upper bound (0.678 m): its finest runout is +23 % from C2009's,
+  // within the 25 % by 2 points (docs/validation.md, "The coarse subset in CI").
   const Expectation row12{"12", 0.6677 / 0.9599};
   const Expectation row23{"23", 0.9050 / 1.1161};
   for (const Expectation& expected : {row12, row23}) {

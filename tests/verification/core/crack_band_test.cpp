@@ -1,8 +1,8 @@
 // The crack band (Bazant and Oh 1983; docs/theory.md, "Softening"): unconfined plane-strain
 // compression of a block 0.05 m wide and 0.1 m tall of a cohesion-softening Mohr-Coulomb material
 // (c 20 -> 2 kPa, phi = 20 deg, psi = 0, E = 10 MPa, nu = 0.3, no gravity) between rough platens
-// (contact walls, mu = 1e9), the top one pressed down at 0.02 m/s (reached over 5 ms; the p-wave
-// crosses the block 200 times over the test). Past the peak the strain localises in a band about
+// (contact walls, mu = 1e9), the top one pressed down at 0.02 m/s (reached over 5 ms; the p-wave,
+// 92 m/s, crosses the block about 75 times before the force has fallen halfway). Past the peak the strain localises in a band about
 // one cell wide, so the shortening the softening takes is about the band's slip, eps_ref x its
 // width: with the same eps_ref at every cell size it halves as h halves, and with eps_ref scaled as
 // 1 / h (the scene's material.softening.reference_cell_size_m) it does not.
@@ -91,12 +91,14 @@ TEST(CrackBand, ScalingTheSofteningStrainWithTheCellSizeKeepsThePostPeakResponse
   const double scaled_ratio = scaled_fine.softening_shortening / same_coarse.softening_shortening;
   RecordProperty("unscaled_ratio", std::to_string(unscaled_ratio));
   RecordProperty("scaled_ratio", std::to_string(scaled_ratio));
-  // Without the scaling the band's slip halves with h: the test localises in a band of cells (0.5
-  // measured; 0.7 leaves room for the elastic unloading, which does not depend on h).
+  // The measure is the band's slip less the block's elastic recovery as the force falls (about
+  // 0.23 mm, the same at both sizes). Without the scaling the slip halves with h: the test localises
+  // in a band of cells (0.50 measured). 0.7 leaves room for a band wider in cells on the finer grid.
   EXPECT_LT(unscaled_ratio, 0.7);
   // With it the slip stays: the premise, a band of one cell, holds to the band's width in cells,
   // which quadratic B-splines spread over about two and which the finer grid resolves a little
-  // differently, so a third either way; 1.20 measured, far from the unscaled 0.5.
+  // wider (a band 1.2 times as wide in cells gives both 0.50 and 1.20), so a factor 4/3 either way;
+  // 1.20 measured, far from the unscaled 0.5.
   EXPECT_GT(scaled_ratio, 0.75);
   EXPECT_LT(scaled_ratio, 4.0 / 3.0);
 }

@@ -39,7 +39,7 @@ bool physics_says(const domain::Scene& scene, const std::string& text) {
 
 TEST(SofteningScale, TheStrainToResidualScalesInverselyWithTheCellSize) {
   // h = 0.0125 and 0.00625 m divide L_ini = 0.1875 m into 15 and 30 cells: the scene keeps them.
-  const double reference = 0.0125;
+  const double reference = 0.01;  // neither cell size, so that every pass tests the scaling
   for (const double h : {0.0125, 0.00625}) {
     SCOPED_TRACE(h);
     const domain::Scene scene = domain::build_scene(softening_site(h, reference));

@@ -194,14 +194,17 @@ struct TerzaghiCase {
   const char* name;
 };
 
-// The solve against the discrete problem's exact solution: CG stops at a relative residual of
-// 1e-12, which leaves a relative error of at most cond(A) 1e-12 a step. A = C M / dt + K has
-// cond(A) <= cond(M) (1 + c_v dt lambda_max): cond(M) <= 9 (the Q1 mass matrix's, 3 a direction;
-// 1 lumped) and c_v dt lambda_max = 12 c_v dt / h^2 = 4.8 at every N of the study (dt ~ h^2;
-// 4 c_v dt / h^2 = 1.6 lumped). Backward Euler does not amplify an earlier step's error, so after at
-// most 5 x 400 steps the error is below 2000 x 9 x 5.8 x 1e-12 = 1.1e-7 of u0, against
-// discretisation errors of 1e-5 to 1e-3.
-constexpr double solver_tolerance = 1.1e-7;
+// The solve against the discrete problem's exact solution, a worst case. CG stops at a relative
+// residual of 1e-12, which leaves a relative error (2-norm) of at most cond(A) 1e-12 a step. For
+// A = C M / dt + K, cond(A) <= cond(M) (1 + c_v dt lambda_max), with lambda_max the sum of the
+// largest modes along z and across the column (each 12 / h^2 consistent, 4 / h^2 lumped): c_v dt
+// lambda_max = 24 c_v dt / h^2 = 9.6 at every N of the study (dt ~ h^2; 3.2 lumped), and cond(M) =
+// 9 (the Q1 mass matrix's; 2 lumped, the bottom nodes holding half), so cond(A) <= 95. A relative
+// 2-norm error bounds the largest nodal one up to sqrt(2 (N + 1)) = 9, backward Euler does not
+// amplify an earlier step's error in the M-norm (sqrt(cond(M)) = 3 in the 2-norm), so after at most
+// 5 x 400 steps: 2000 x 95 x 9 x 3 x 1e-12 = 5.1e-6 of u0. Measured: 2e-11. A wrong matrix (lumped
+// for consistent) gives 3e-4 to 5e-3 here.
+constexpr double solver_tolerance = 6e-6;
 
 class TerzaghiConsolidation : public testing::WithParallelEnvironment,
                               public ::testing::WithParamInterface<TerzaghiCase> {};
