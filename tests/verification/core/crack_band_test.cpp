@@ -48,10 +48,7 @@ Curve compress(double h, double softening_strain) {
   scene.walls = {testing::contact_wall("base", 1, 0.0, +1, 1e9), testing::contact_wall("top", 1, height, -1, 1e9)};
   core::Simulation simulation(scene);
   simulation.form_initial_state();
-  const core::WallState* top = nullptr;
-  for (const auto& state : simulation.walls()) {
-    if (state.wall.name == "top") top = &state;
-  }
+  const core::WallState* top = testing::wall_state(simulation, "top");
   EXPECT_NE(top, nullptr);
   if (top == nullptr) return {};
   const double speed = 0.02, ramp = 0.005, end = 0.15;

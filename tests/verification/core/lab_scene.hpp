@@ -3,7 +3,9 @@
 // z = 0, between walls on grid lines.
 #include <cmath>
 #include <limits>
+#include <string>
 
+#include "core/simulation.hpp"
 #include "domain/scene.hpp"
 
 namespace runout::testing {
@@ -85,6 +87,14 @@ inline domain::Wall mirror_wall(const char* name, int axis, double position, int
 inline domain::Wall contact_wall(const char* name, int axis, double position, int material_side, double mu) {
   return {.name = name, .axis = axis, .position = position, .material_side = material_side,
           .kind = domain::WallKind::contact, .friction_coefficient = mu};
+}
+
+// The state of the wall of that name (its force, its work), or nullptr.
+inline const core::WallState* wall_state(const core::Simulation& simulation, const std::string& name) {
+  for (const auto& state : simulation.walls()) {
+    if (state.wall.name == name) return &state;
+  }
+  return nullptr;
 }
 
 }  // namespace runout::testing

@@ -50,10 +50,7 @@ TEST_P(Rankine, LeastThrustOnARetreatingSmoothWallIsActive) {
                  testing::contact_wall("base", 1, 0.0, +1, 0.0)};
   core::Simulation simulation(scene);
   simulation.form_initial_state();
-  const core::WallState* wall = nullptr;
-  for (const auto& state : simulation.walls()) {
-    if (state.wall.name == "wall") wall = &state;
-  }
+  const core::WallState* wall = testing::wall_state(simulation, "wall");
   ASSERT_NE(wall, nullptr);
   const double weight_moment = 0.5 * density * g * height * height;
   const double speed = 1e-3, ramp = 0.1, end = 0.08;
