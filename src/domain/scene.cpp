@@ -67,13 +67,7 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   for (config::MaterialConfig material_file : site.materials) {
     // The stiffness option: softer elastic moduli, a longer time step (solver.stiffness_scale).
     material_file.youngs_modulus *= site.solver.stiffness_scale;
-    // Softening regularised by the crack band: the strain that holds at the reference cell size,
-    // scaled to this one (docs/theory.md, "Softening").
-    if (material_file.softening && material_file.softening_reference_cell_size > 0.0) {
-      material_file.softening_plastic_strain = scaled_softening_strain(
-          material_file.softening_plastic_strain, material_file.softening_reference_cell_size, h);
-    }
-    scene.materials.push_back(make_material(material_file));
+    scene.materials.push_back(make_material(material_file, h));
   }
   Zone column;
   column.name = "column";
@@ -173,7 +167,7 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   return scene;
 }
 
-Material make_validated_material(const config::MaterialConfig& file) {
+Material make_validated_material(const config::MaterialConfig& file, double cell_size) {
   Material material;
   material.name = file.name;
   material.source = file.source;
@@ -187,8 +181,14 @@ Material make_validated_material(const config::MaterialConfig& file) {
   MohrCoulomb mc = make_mohr_coulomb(file.youngs_modulus, file.poisson_ratio, file.cohesion, file.friction_angle,
                                      file.dilatancy_angle, file.tension_cutoff);
   if (file.softening) {
+    // Regularised by the crack band: the strain that holds at the reference cell size, scaled to
+    // this one; without a reference, the file's strain at every cell size.
+    const double strain = file.softening_reference_cell_size > 0.0
+                              ? scaled_softening_strain(file.softening_plastic_strain,
+                                                        file.softening_reference_cell_size, cell_size)
+                              : file.softening_plastic_strain;
     mc = with_softening(mc, file.residual_cohesion, file.residual_friction_angle, file.residual_dilatancy_angle,
-                        file.softening_plastic_strain);
+                        strain);
   }
   material.model = mc;
   // Jaky's at-rest coefficient unless the file gives one.
@@ -198,9 +198,9 @@ Material make_validated_material(const config::MaterialConfig& file) {
 
 }  // namespace
 
-Material make_material(const config::MaterialConfig& file) {
+Material make_material(const config::MaterialConfig& file, double cell_size) {
   try {
-    return make_validated_material(file);
+    return make_validated_material(file, cell_size);
   } catch (const std::invalid_argument& error) {
     // A combination the constitutive model refuses (e.g. a dilatancy beyond its limit for this nu).
     throw config::ConfigError(file.file, 0, "material", error.what());

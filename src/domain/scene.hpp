@@ -88,7 +88,8 @@ struct Scene {
 // Throws config::ConfigError (naming the site file) when the site is inconsistent.
 Scene build_scene(const config::SiteConfig& site);
 
-// The material as the solver sees it, from its file.
-Material make_material(const config::MaterialConfig& file);
+// The material as the solver sees it, from its file, on a grid of this cell size (m): a softening
+// strain given at a reference cell size is scaled to it (docs/theory.md, "Softening").
+Material make_material(const config::MaterialConfig& file, double cell_size);
 
 }  // namespace runout::domain
