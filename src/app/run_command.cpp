@@ -191,6 +191,11 @@ long debug_interrupt_step() {
   return step;
 }
 
+// Whether a checkpoint's provenance names another runout than this one (version or git revision).
+bool written_by_another_runout(const io::RunProvenance& provenance) {
+  return provenance.version != RUNOUT_VERSION || provenance.git_revision != git_revision();
+}
+
 // The checkpoint of the run in `folder`, checked against the site before anything there changes:
 // a missing, damaged or foreign checkpoint stops the command (status 2), never a fresh start.
 io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteConfig& site) {
@@ -218,16 +223,16 @@ io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteCo
   if (saved.config_hash != site.config_hash) {
     // The hash covers every key's effective value, so a runout with other defaults can hash the
     // same site file differently (docs/sites.md, "The configuration hash").
-    const bool other_runout = saved.version != RUNOUT_VERSION || saved.git_revision != git_revision();
+    const std::string writer =
+        written_by_another_runout(saved)
+            ? "; the checkpoint was written by runout " + saved.version + " (git " + saved.git_revision +
+                  "), whose site keys or defaults may differ from this one's (" + version_text() +
+                  "): if the site is the same, resume with that runout"
+            : std::string();
     throw InputError("cannot resume: the site's config hash " + site.config_hash + " (" + site.file.string() +
                      " with the --set options given) is not the checkpoint's " + saved.config_hash + " (" +
                      saved.site_file + ", command: " + saved.command_line +
-                     "): resume with the same site file and --set options" +
-                     (other_runout ? "; the checkpoint was written by runout " + saved.version + " (git " +
-                                         saved.git_revision + "), whose site keys or defaults may differ from this "
-                                         "one's (" + version_text() + "): if the site is the same, resume with that "
-                                         "runout"
-                                   : std::string()));
+                     "): resume with the same site file and --set options" + writer);
   }
   if (checkpoint.status == io::RunStatus::finished) {
     throw InputError("nothing to resume: the run in " + folder.string() + " has finished (" + checkpoint.stop_reason +
@@ -340,7 +345,7 @@ int run(const RunOptions& options) {
     recorder.restore(resumed->samples, resumed->initial_mass, resumed->initial_volume);
     outputs.resume(resumed->outputs, recorder);
     outputs.log("resumed from " + provenance.resumed_from);
-    if (resumed->provenance.version != RUNOUT_VERSION || resumed->provenance.git_revision != git_revision()) {
+    if (written_by_another_runout(resumed->provenance)) {
       const std::string warning = "the checkpoint was written by runout " + resumed->provenance.version + " (" +
                                   resumed->provenance.git_revision + "): the run continues, but not necessarily "
                                   "as that version would have continued it";
