@@ -2,9 +2,9 @@
 // compression of a block 0.05 m wide and 0.1 m tall of a cohesion-softening Mohr-Coulomb material
 // (c 20 -> 2 kPa, phi = 20 deg, psi = 0, E = 10 MPa, nu = 0.3, no gravity) between rough platens
 // (contact walls, mu = 1e9), the top one pressed down at 0.02 m/s (reached over 5 ms; the p-wave,
-// 92 m/s, crosses the block about 75 times before the force has fallen halfway). Past the peak the strain localises in a band about
-// one cell wide, so the shortening the softening takes is about the band's slip, eps_ref x its
-// width: with the same eps_ref at every cell size it halves as h halves, and with eps_ref scaled as
+// 92 m/s, crosses the block about 75 times before the force has fallen halfway). Past the peak the
+// strain localises in a band about one cell wide, so the shortening the softening takes is about
+// the band's slip, eps_ref x its width: with the same eps_ref at every cell size it halves as h halves, and with eps_ref scaled as
 // 1 / h (the scene's material.softening.reference_cell_size_m) it does not.
 //
 // Measured (2026-12-21), h = 5 and 2.5 mm, the shortening from the peak to the force's halfway
