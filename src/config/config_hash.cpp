@@ -41,6 +41,7 @@ void dump_keys(const std::vector<schema::KeySpec<Config>>& keys, const Config& c
     if (!key.get) continue;
     const schema::Value value = key.get(config);
     if (key.hash_omitted_at && canonical_text(value) == canonical_text(*key.hash_omitted_at)) continue;
+    if (key.hash_omitted_when && key.hash_omitted_when(config)) continue;
     lines.push_back(prefix + key.path + " = " + canonical_text(value));
   }
 }

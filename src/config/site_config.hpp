@@ -64,6 +64,11 @@ enum class LayerKind { band, material };
 // Where the Coulomb base puts its friction: on the base's line of nodes, or on every node its normal
 // reaction reaches, in proportion (docs/theory.md, "Walls and base").
 enum class FrictionNodes { wall_line, normal_reaction };
+// What holds the weak layer's no-slip base: the layer's strength (the base's shear reaction is at
+// most the Coulomb strength c + sigma_n tan(phi) of the material on it, so a layer thinner than a
+// cell slips there at that strength), or nothing (the lowest node row is held at rest whatever the
+// reaction, the model before 2026-12-21; docs/theory.md, "Walls and base").
+enum class NoSlipLimit { layer_strength, none };
 enum class ShapeFunction { bspline2, linear };
 enum class Seeding { gmsh, lattice };
 enum class TransferScheme { usl, musl };
@@ -87,6 +92,7 @@ struct BaseConfig {
   double layer_thickness = 0.0;     // m, weak layer thickness; 0 = layer_cells cells
   LayerKind layer_kind = LayerKind::band;
   FrictionNodes friction_nodes = FrictionNodes::wall_line;  // coulomb only
+  NoSlipLimit no_slip_limit = NoSlipLimit::layer_strength;  // weak_layer only
 };
 
 struct WallsConfig {

@@ -126,6 +126,14 @@ Key added_later(Key key, Value value_before) {
   return key;
 }
 
+// Also left out of the hash where `acts` says the key does nothing.
+template <class Key, class Config>
+Key added_later(Key key, Value value_before, std::function<bool(const Config&)> acts) {
+  key.hash_omitted_at = std::move(value_before);
+  key.hash_omitted_when = [acts = std::move(acts)](const Config& config) { return !acts(config); };
+  return key;
+}
+
 template <class Key>
 Key without_get(Key key) {
   key.get = nullptr;
@@ -208,6 +216,13 @@ std::vector<SiteKey> make_site_keys() {
                                "Where Coulomb friction acts (coulomb only): on the base's line of grid nodes, or "
                                "on every node the base's normal reaction reaches, in proportion to it."),
       std::string("wall_line")));
+  keys.push_back(added_later(
+      choice<S, NoSlipLimit>(
+          "base.no_slip_limit", {"layer_strength", "none"}, [](auto& s) -> auto& { return s.base.no_slip_limit; },
+          "What limits the weak layer's no-slip base (weak_layer only): the layer's strength (the base's shear "
+          "reaction is at most c + sigma_n tan(phi) of the material on it, so a layer thinner than a cell slips "
+          "there), or nothing (the lowest node row held at rest whatever it takes; the model before 2026-12-21)."),
+      std::string("none"), std::function<bool(const S&)>([](const S& s) { return s.base.model == BaseModel::weak_layer; })));
   // [walls]
   keys.push_back(real<S>("walls.back_friction_angle_deg", degree, closed(0, 89),
                          [](auto& s) -> auto& { return s.walls.back_friction_angle; },

@@ -68,6 +68,9 @@ struct KeySpec {
   // existed, it is left out of the configuration hash, so that finished runs and study cases of
   // earlier versions keep their hash (and a study keeps them) when they did not use it.
   std::optional<Value> hash_omitted_at;
+  // A key added later that acts only in some configurations (base.no_slip_limit, under the weak
+  // layer): left out of the hash where this says it does not act, so those configurations keep it.
+  std::function<bool(const Config&)> hash_omitted_when;
 
   std::string table() const { return path.substr(0, path.rfind('.')); }
   std::string leaf() const { return path.substr(path.rfind('.') + 1); }

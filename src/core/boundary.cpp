@@ -31,7 +31,15 @@ void slow_down(double& v_tangent, double impulse, double mass) {
   v_tangent -= std::copysign(std::min(std::abs(v_tangent), impulse / mass), v_tangent);
 }
 
-double tangent_sign(const WallState& state) { return std::isfinite(state.wall.friction_coefficient) ? 1.0 : -1.0; }
+bool no_slip(const WallState& state) { return !std::isfinite(state.wall.friction_coefficient); }
+
+// A no-slip wall that holds the material with at most its strength (Wall::holding_cohesion).
+bool holds_with_strength(const WallState& state) { return no_slip(state) && std::isfinite(state.wall.holding_cohesion); }
+
+// The image's tangential sign in the fold: -1 for a wall that holds the material at rest whatever
+// it takes; a wall that holds it with its strength folds the free-slip image and then blends in
+// the no-slip one (Boundaries::hold).
+double tangent_sign(const WallState& state) { return no_slip(state) && !holds_with_strength(state) ? -1.0 : 1.0; }
 
 }  // namespace
 
@@ -49,6 +57,7 @@ Boundaries::Boundaries(const std::vector<domain::Wall>& walls, const GridGeometr
     walls_.push_back(state);
     WallStep step;
     step.in_contact.assign(static_cast<std::size_t>(n_along(grid, wall.axis)), 0);
+    step.held.assign(static_cast<std::size_t>(n_along(grid, wall.axis)), 1.0);
     steps_.push_back(step);
   }
 }
@@ -150,6 +159,18 @@ void Boundaries::fold(Grid& grid, double dt) {
 }
 
 void Boundaries::fold_momentum(Grid& grid) const {
+  // The real material's tangential momentum on the ghosts of the walls that hold with a strength,
+  // before the fold adds it to the nodes inside: the no-slip image takes it back twice.
+  std::vector<std::vector<double>> ghost_momentum(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& state = walls_[w];
+    if (!state.active || !holds_with_strength(state)) continue;
+    for (const auto& contact : steps_[w].contacts) {
+      for (int k = 1; k <= GridGeometry::ghost; ++k) {
+        ghost_momentum[w].push_back(grid.momentum[node_at(grid_, state, -k, contact.along)][1 - state.wall.axis]);
+      }
+    }
+  }
   for_image_pairs([&](int ghost_node, int real_node, int axis, double sign) {
     grid.momentum[real_node] += image(grid.momentum[ghost_node], axis, sign);
   });
@@ -168,6 +189,54 @@ void Boundaries::fold_momentum(Grid& grid) const {
   for_image_pairs([&](int ghost_node, int real_node, int axis, double sign) {
     grid.momentum[ghost_node] = image(grid.momentum[real_node], axis, sign);
   });
+  // The share of the no-slip image this step's velocities took (hold), on the momenta.
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& state = walls_[w];
+    if (!state.active || !holds_with_strength(state)) continue;
+    const int tangent = 1 - state.wall.axis;
+    std::size_t g = 0;
+    for (const auto& contact : steps_[w].contacts) {
+      const double held = steps_[w].held[contact.along];
+      grid.momentum[node_at(grid_, state, 0, contact.along)][tangent] *= 1.0 - held;
+      for (int k = 1; k <= GridGeometry::ghost; ++k) {
+        double& inside = grid.momentum[node_at(grid_, state, k, contact.along)][tangent];
+        const double free = inside;
+        const double held_still = free - 2.0 * ghost_momentum[w][g++];
+        inside = free + held * (held_still - free);
+        grid.momentum[node_at(grid_, state, -k, contact.along)][tangent] = (1.0 - held) * free - held * held_still;
+      }
+    }
+  }
+}
+
+// Where a wall holds the material with at most its strength: the velocities of the free-slip fold
+// (v_f) and those the no-slip image would give (v_n: the wall node at rest, a node inside less twice
+// its ghost's real momentum, the ghost against it) are blended, v = v_f + held (v_n - v_f), held in
+// [0, 1]. The free-slip image keeps the real material's tangential momentum, so the wall's
+// tangential impulse on it is held J_n: held = 1 (no slip) while |J_n| is within `limit`, else
+// limit / |J_n|, and the material slips along the wall with the impulse the strength allows.
+double Boundaries::hold(Grid& grid, const Contact& contact, int tangent, double limit) const {
+  constexpr int c = GridGeometry::ghost;
+  const NodeBefore& wall = contact.nodes[c];
+  double free[c + 1], held_still[c + 1];
+  free[0] = grid.velocity[wall.node][tangent];
+  held_still[0] = 0.0;
+  double impulse = -wall.mass * free[0];
+  for (int k = 1; k <= c; ++k) {
+    const NodeBefore& inside = contact.nodes[c + k];
+    const NodeBefore& ghost = contact.nodes[c - k];
+    const double mass = grid.mass[inside.node];
+    free[k] = grid.velocity[inside.node][tangent];
+    held_still[k] = mass > 0.0 ? free[k] - 2.0 * ghost.momentum[tangent] / mass : free[k];
+    impulse += inside.mass * (held_still[k] - free[k]) + ghost.mass * (-held_still[k] - free[k]);
+  }
+  const double held = std::abs(impulse) <= limit ? 1.0 : limit / std::abs(impulse);
+  grid.velocity[wall.node][tangent] = (1.0 - held) * free[0];
+  for (int k = 1; k <= c; ++k) {
+    grid.velocity[contact.nodes[c + k].node][tangent] = free[k] + held * (held_still[k] - free[k]);
+    grid.velocity[contact.nodes[c - k].node][tangent] = (1.0 - held) * free[k] - held * held_still[k];
+  }
+  return held;
 }
 
 void Boundaries::impose_wall_motion(Grid& grid) const {
@@ -212,6 +281,10 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
       for (const auto& node : contact.nodes) push += normal_impulse(node);
       push = std::max(0.0, push);
       total_push += push;
+      if (holds_with_strength(state)) {
+        const double limit = state.wall.holding_tan_friction * push + state.wall.holding_cohesion * grid_.cell_size * dt;
+        steps_[w].held[contact.along] = hold(grid, contact, tangent, limit);
+      }
       if (!frictional) continue;
       // Coulomb: the tangential impulse is at most mu times the normal one, shared among the wall
       // node and the nodes inside. On the wall's line (the default) the wall node takes it all; with

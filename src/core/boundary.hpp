@@ -10,7 +10,9 @@
 // - contact: the image is there only where the material pushes into the wall (a unilateral wall:
 //   it lifts off freely), and Coulomb friction acts on the wall nodes: the tangential momentum is
 //   reduced by mu times the normal momentum the wall stopped (mu infinite: no slip, and the image
-//   then moves tangentially against the material so that the velocity vanishes on the wall). With
+//   then moves tangentially against the material so that the velocity vanishes on the wall; a
+//   no-slip wall with a holding strength does so only while its shear reaction stays within the
+//   strength of the material on it, and lets it slip at that strength beyond). With
 //   Wall::friction_follows_reaction that impulse is shared among the wall node and the nodes inside
 //   in proportion to the normal impulse each took.
 #include <vector>
@@ -69,7 +71,9 @@ class Boundaries {
   struct WallStep {
     std::vector<char> in_contact;     // along the wall (index + ghost)
     std::vector<Contact> contacts;
+    std::vector<double> held;         // along the wall: the share of the no-slip image (hold)
   };
+  double hold(Grid& grid, const Contact& contact, int tangent, double limit) const;
   template <class Quantity>
   void for_image_pairs(Quantity&& quantity) const;
 

@@ -36,6 +36,25 @@ Material weakened_copy(const Material& material, const config::BaseConfig& base)
   return weak;
 }
 
+// What a no-slip base can hold, per unit area: the largest Coulomb strength c + sigma_n tan(phi)
+// (peak values) among the materials that can lie on it. Any stress a Mohr-Coulomb material holds
+// has at most that shear on the base's plane, so where the grid resolves the layer the limit is
+// not reached; it bounds the reaction that holds a layer thinner than a cell (docs/theory.md,
+// "Walls and base"). An elastic material has no such bound.
+void hold_with_strength(Wall& base, const std::vector<Material>& materials, const std::vector<int>& on_the_base) {
+  base.holding_cohesion = 0.0;
+  base.holding_tan_friction = 0.0;
+  for (const int id : on_the_base) {
+    const auto* mc = std::get_if<MohrCoulomb>(&materials[id].model);
+    if (mc == nullptr) {
+      base.holding_cohesion = infinite_friction;
+      return;
+    }
+    base.holding_cohesion = std::max(base.holding_cohesion, mc->cohesion);
+    base.holding_tan_friction = std::max(base.holding_tan_friction, std::tan(mc->friction_angle));
+  }
+}
+
 Scene build_step_collapse(const config::SiteConfig& site) {
   Scene scene;
   scene.config = site;
@@ -98,6 +117,15 @@ Scene build_step_collapse(const config::SiteConfig& site) {
       scene.weak_layer.weakened_of.push_back(static_cast<int>(scene.materials.size()));
       scene.materials.push_back(weakened_copy(scene.materials[id], site.base));
     }
+    if (site.base.no_slip_limit == config::NoSlipLimit::layer_strength) {
+      // A band weakens whatever lies on the base; a carried layer leaves the base beyond it to the
+      // materials' own strength.
+      std::vector<int> on_the_base = scene.weak_layer.weakened_of;
+      if (scene.weak_layer.carried) {
+        for (int id = 0; id < n_materials; ++id) on_the_base.push_back(id);
+      }
+      hold_with_strength(base, scene.materials, on_the_base);
+    }
   }
   scene.walls = {back, gate, end, base};
   scene.terrain.points = {{0.0, scene.grid.n_cells_z * h}, {0.0, 0.0}, {length, 0.0},
@@ -155,8 +183,11 @@ Scene build_step_collapse(const config::SiteConfig& site) {
                                           : std::to_string(site.base.layer_cells) + " cell(s)") +
                                      " thick (phi_b = " + degrees(site.base.friction_angle) + "; " +
                                      (site.base.layer_kind == config::LayerKind::material
-                                          ? "the material in it at release, carried with the flow)"
-                                          : "a band of the grid: whatever material is in it)"));
+                                          ? "the material in it at release, carried with the flow"
+                                          : "a band of the grid: whatever material is in it") +
+                                     (std::isfinite(base.holding_cohesion)
+                                          ? "; held up to the strength of the material on it, c + sigma_n tan(phi))"
+                                          : "; held at rest whatever it takes)"));
   physics.active.push_back(back.kind == WallKind::mirror ? "free-slip back wall (mirror)" : "Coulomb back wall");
   physics.active.push_back(std::string(site.initial.method == config::InitialStress::k0 ? "K0" : "gravity") +
                            " initial stress, then damped relaxation with the gate closed");

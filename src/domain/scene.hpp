@@ -45,6 +45,11 @@ struct Wall {
   // Contact walls: the friction goes to every node the normal reaction reaches, in proportion to
   // the normal impulse each took, instead of to the wall's own line of nodes only.
   bool friction_follows_reaction = false;
+  // No-slip walls (friction_coefficient infinite): the most shear the wall holds the material with,
+  // per unit area, cohesion + tan_friction * sigma_n (the strength of the material on it); beyond
+  // that the material slips along the wall at that stress. Infinite cohesion: held whatever it takes.
+  double holding_cohesion = std::numeric_limits<double>::infinity();  // Pa
+  double holding_tan_friction = 0.0;
 };
 
 // C2009's base model: below `top` the material's strength is replaced by the weakened one; with

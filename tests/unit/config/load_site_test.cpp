@@ -388,6 +388,16 @@ TEST(ConfigHash, KeyAddedLaterIsLeftOutAtItsEarlierBehaviour) {
   const std::string line = "materials[0].material.softening.reference_cell_size_m = 0.5\n";
   EXPECT_NE(canonical_dump(load_site(minimal_site, scaled)).find(line), std::string::npos);
   EXPECT_NE(load_site(minimal_site, scaled).config_hash, slide.config_hash);
+  // base.no_slip_limit acts under the weak layer alone: on the Coulomb base it is left out at any
+  // value, so the default site keeps its hash; under the weak layer "none" (the base before the
+  // key) is left out and the default, "layer_strength", is hashed, so those runs are run again.
+  EXPECT_EQ(canonical_dump(site).find("base.no_slip_limit"), std::string::npos);
+  EXPECT_EQ(load_site(minimal_site, {"base.no_slip_limit=none"}).config_hash, site.config_hash);
+  const SiteConfig weak = load_site(minimal_site, {"base.model=weak_layer"});
+  EXPECT_NE(canonical_dump(weak).find("base.no_slip_limit = \"layer_strength\"\n"), std::string::npos);
+  const SiteConfig held = load_site(minimal_site, {"base.model=weak_layer", "base.no_slip_limit=none"});
+  EXPECT_EQ(canonical_dump(held).find("base.no_slip_limit"), std::string::npos);
+  EXPECT_NE(held.config_hash, weak.config_hash);
 }
 
 // ---- ConfigError ----

@@ -1,26 +1,27 @@
 // A sheet of the granular material, 0.5 m long and T thick (T = h/2, h, 2h, 4h with h = 12.5 mm),
 // pushed along the flat base at u0 = 1 m/s and left to slide. Nothing but the base slows it, so
-// its mean velocity falls linearly at the base's friction over its weight:
+// its mean velocity falls linearly at the base's shear over its weight:
 // - Coulomb base, mu = tan(phi_b): du/dt = -g tan(phi_b), whatever T (a rigid block's balance).
-// - C2009's base, no slip under a weak layer (phi_b, c = 1 Pa, psi = 0) one cell thick: the layer
-//   shears at its strength on the base, which for non-associated plane-strain Mohr-Coulomb flow at
-//   psi = 0 is tau = c cos(phi_b) + sigma_n sin(phi_b) on the planes of zero extension (Davis 1968,
-//   "Theories of plasticity and the failure of soil masses"), sigma_n = rho g T the sheet's weight:
-//   du/dt = -(g sin(phi_b) + c cos(phi_b) / (rho T)) once the layer is sliding.
-// Measured: the least-squares slope of the mean velocity over t = 0.05-0.3 s (0.05 s lets the
-// no-slip base's first steps, which stop the layer's lowest points, pass).
+// - C2009's base, no slip under a weak layer (phi_b, c = 1 Pa, psi = 0) one cell thick, held up to
+//   the layer's strength (base.no_slip_limit = "layer_strength"): the shear on the base lies
+//   between the layer's strength in steady shear within it, tau = c cos(phi_b) + sigma_n
+//   sin(phi_b) on the planes of zero extension at psi = 0 (Davis 1968, "Theories of plasticity and
+//   the failure of soil masses"), and the most the base holds it with, c + sigma_n tan(phi_b),
+//   where it slips along the base; sigma_n = rho g T, the sheet's weight. So du/dt lies between
+//   -(g sin(phi_b) + c cos(phi_b) / (rho T)) and -(g tan(phi_b) + c / (rho T)), 1.5 % apart here.
+// Measured: the least-squares slope of the mean velocity over t = 0.05-0.3 s.
 //
-// The weak layer's check holds for a sheet two cells thick or more; for a thinner one it fails
-// and is disabled, kept to show by how much: such a sheet lies within the lowest node row's
-// support, the no-slip base takes most of its momentum in its first steps, and APIC keeps the
-// rest as a linear shear from the base to the node above it, which the points only follow at a
-// fraction of the node's speed (docs/validation.md, "A sheet ahead of the front"). Measured
-// (2026-12-21, h = 12.5 mm), u at 0.05 s and |du/dt| against the strength's:
-//   T = h/2: 0.18 m/s, 0.380 m/s2 against 1.802 (-78.9 %); T = h: 0.40 m/s, 0.802 against 1.753
-//   (-54.2 %); T = 2h: 0.57 m/s, 1.331 against 1.728 (-23.0 %); T = 4h: 0.60 m/s, 2.048 against
-//   1.715 (+19.4 %). Under PIC the h/2 sheet stops at once (u = 0). On the Coulomb base all four
-//   give 1.7278-1.7294 against g tan(phi_b) = 1.7298.
-// Run with --gtest_also_run_disabled_tests.
+// Until 2026-12-21 the no-slip base held its lowest node row at rest whatever that took
+// (base.no_slip_limit = "none"), and a sheet thinner than two cells failed this: it lies within
+// that row's support, the base took most of its momentum in the first steps and APIC kept the rest
+// as a linear shear from the base to the node above, which the points follow at a fraction of the
+// node's speed (docs/validation.md, "A sheet ahead of the front"). Measured then (h = 12.5 mm),
+// u at 0.05 s and |du/dt| against Davis's strength: T = h/2: 0.18 m/s, 0.380 m/s2 against 1.802
+// (-78.9 %); T = h: 0.40 m/s, 0.802 against 1.753 (-54.2 %); T = 2h: 0.57 m/s, 1.331 against
+// 1.728 (-23.0 %); T = 4h: 0.60 m/s, 2.048 against 1.715 (+19.4 %). With the layer's strength
+// (2026-12-21): 0.91 m/s at 0.05 s for every T, and 1.824, 1.777, 1.754, 1.731 m/s2 (Coulomb's
+// bound 1.830, 1.780, 1.755, 1.742). On the Coulomb base all four give 1.7278-1.7294 against
+// g tan(phi_b) = 1.7298.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -54,12 +55,14 @@ double mean_velocity_x(const core::Points& points) {
   return momentum / mass;
 }
 
-Slide slide_sheet(double thickness_cells, config::BaseModel base) {
+Slide slide_sheet(double thickness_cells, config::BaseModel base,
+                  config::NoSlipLimit limit = config::NoSlipLimit::layer_strength) {
   config::SiteConfig site = testing::step_collapse_site(h, 1.0);
   site.step.domain_length = 2.0;
   site.grid.seeding = config::Seeding::lattice;
   site.base.model = base;
   site.base.friction_angle = phi_b;
+  site.base.no_slip_limit = limit;
   domain::Scene scene = domain::build_scene(site);
   // The sheet in place of the column, on the base alone (no back wall, gate or end wall near it).
   const double thickness = thickness_cells * h, x0 = 0.2, length = 0.5;
@@ -112,35 +115,39 @@ TEST_P(SlidingSheet, OnTheCoulombBaseDeceleratesAtGTanPhiB) {
   EXPECT_NEAR(slide.deceleration, g * std::tan(phi_b), 0.01 * g * std::tan(phi_b));
 }
 
-void expect_the_weak_layers_strength(double thickness_cells) {
-  const Slide slide = slide_sheet(thickness_cells, config::BaseModel::weak_layer);
-  ::testing::Test::RecordProperty("speed_at_0.05_s_m_s", std::to_string(slide.speed_after_transient));
-  ::testing::Test::RecordProperty("deceleration_m_s2", std::to_string(slide.deceleration));
-  const double thickness = thickness_cells * h;
-  const double expected = g * std::sin(phi_b) + layer_cohesion * std::cos(phi_b) / (density * thickness);
-  // 25 %, a bound on two numerical errors of opposite sign, not a physical range. The sheet's share
-  // within the lowest node row's support slides too freely, as the thinner sheets do (-79 %, -54 %
-  // at h/2 and h, falling with the thickness in cells: -23 % at 2h); the layer is one cell, resolved
-  // by two rows of points, and its shear band spreads into the stronger material above it, which
-  // the thicker sheet shows (+19 % at 4h). A change of the base's transfer that moves either beyond
-  // 25 % fails here.
-  EXPECT_NEAR(slide.deceleration, expected, 0.25 * expected);
+class WeakLayerSheet : public ::testing::TestWithParam<double> {};
+
+TEST_P(WeakLayerSheet, DeceleratesAtTheLayersStrength) {
+  const Slide slide = slide_sheet(GetParam(), config::BaseModel::weak_layer);
+  RecordProperty("speed_at_0.05_s_m_s", std::to_string(slide.speed_after_transient));
+  RecordProperty("deceleration_m_s2", std::to_string(slide.deceleration));
+  const double thickness = GetParam() * h;
+  const double weight = density * thickness;
+  const double sheared_within = g * std::sin(phi_b) + layer_cohesion * std::cos(phi_b) / weight;
+  const double slipping_on_the_base = g * std::tan(phi_b) + layer_cohesion / weight;
+  // Between the two strengths, with the Coulomb base's 1 % either side (the elastic vibration after
+  // the push, averaged over the fit).
+  EXPECT_GE(slide.deceleration, 0.99 * sheared_within);
+  EXPECT_LE(slide.deceleration, 1.01 * slipping_on_the_base);
+  // The base takes no more of the sheet's momentum in its first steps than the strength allows:
+  // u(0.05 s) = 1 m/s - 0.05 s x du/dt = 0.91 m/s; held whatever it takes, 0.18-0.60 m/s.
+  EXPECT_NEAR(slide.speed_after_transient, 1.0 - 0.05 * slipping_on_the_base, 0.02);
 }
 
-// Two cells thick and more: the layer slides at its strength.
-class ResolvedSheet : public ::testing::TestWithParam<double> {};
-TEST_P(ResolvedSheet, OnTheWeakLayerDeceleratesAtItsStrength) { expect_the_weak_layers_strength(GetParam()); }
-
-// Thinner: fails, disabled (above).
-class SubCellSheet : public ::testing::TestWithParam<double> {};
-TEST_P(SubCellSheet, DISABLED_OnTheWeakLayerDeceleratesAtItsStrength) { expect_the_weak_layers_strength(GetParam()); }
+// The base held at rest whatever it takes (the model before 2026-12-21, kept as an option): the
+// sheet half a cell thick loses most of its momentum at once, whatever the layer's strength.
+TEST(WeakLayerSheetHeldWhateverItTakes, LosesMostOfItsMomentumInTheFirstSteps) {
+  const Slide slide = slide_sheet(0.5, config::BaseModel::weak_layer, config::NoSlipLimit::none);
+  RecordProperty("speed_at_0.05_s_m_s", std::to_string(slide.speed_after_transient));
+  // 0.18 m/s measured; the layer's strength alone would leave 0.91 m/s.
+  EXPECT_LT(slide.speed_after_transient, 0.5);
+}
 
 std::string cells_name(const ::testing::TestParamInfo<double>& info) {
   return "cells_" + std::to_string(static_cast<int>(info.param * 10)) + "_tenths";
 }
 INSTANTIATE_TEST_SUITE_P(Thickness, SlidingSheet, ::testing::Values(0.5, 1.0, 2.0, 4.0), cells_name);
-INSTANTIATE_TEST_SUITE_P(Thickness, ResolvedSheet, ::testing::Values(2.0, 4.0), cells_name);
-INSTANTIATE_TEST_SUITE_P(Thickness, SubCellSheet, ::testing::Values(0.5, 1.0), cells_name);
+INSTANTIATE_TEST_SUITE_P(Thickness, WeakLayerSheet, ::testing::Values(0.5, 1.0, 2.0, 4.0), cells_name);
 
 }  // namespace
 }  // namespace runout
