@@ -64,10 +64,10 @@ enum class LayerKind { band, material };
 // Where the Coulomb base puts its friction: on the base's line of nodes, or on every node its normal
 // reaction reaches, in proportion (docs/theory.md, "Walls and base").
 enum class FrictionNodes { wall_line, normal_reaction };
-// What holds the weak layer's no-slip base: the layer's strength (the base's shear reaction is at
-// most the Coulomb strength c + sigma_n tan(phi) of the material on it, so a layer thinner than a
-// cell slips there at that strength), or nothing (the lowest node row is held at rest whatever the
-// reaction, the model before 2026-12-21; docs/theory.md, "Walls and base").
+// What limits the weak layer's no-slip base: the layer's strength (the base's shear reaction is at
+// most the steady-shear strength of the material on it, c cos(phi) + sigma_n sin(phi) at psi = 0,
+// so a layer thinner than a cell slips there at that strength), or nothing (the lowest node row is
+// held at rest whatever the reaction, the model before 2026-12-21; docs/theory.md, "Walls and base").
 enum class NoSlipLimit { layer_strength, none };
 enum class ShapeFunction { bspline2, linear };
 enum class Seeding { gmsh, lattice };

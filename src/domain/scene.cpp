@@ -36,11 +36,13 @@ Material weakened_copy(const Material& material, const config::BaseConfig& base)
   return weak;
 }
 
-// What a no-slip base can hold, per unit area: the largest Coulomb strength c + sigma_n tan(phi)
-// (peak values) among the materials that can lie on it. Any stress a Mohr-Coulomb material holds
-// has at most that shear on the base's plane, so where the grid resolves the layer the limit is
-// not reached; it bounds the reaction that holds a layer thinner than a cell (docs/theory.md,
-// "Walls and base"). An elastic material has no such bound.
+// What a no-slip base holds the material with, per unit area, before it slips along the base: the
+// strength of a layer of the material sheared along the base in steady plastic flow, c* + sigma_n
+// tan(delta*), c* = c cos(phi) cos(psi) / (1 - sin(phi) sin(psi)) and tan(delta*) = sin(phi)
+// cos(psi) / (1 - sin(phi) sin(psi)) (Davis 1968; c + sigma_n tan(phi) at psi = phi), peak values,
+// the largest among the materials that can lie on the base. Where the grid cannot resolve that
+// layer's shear (a layer thinner than a cell), the slip is its shear band, with its strength
+// (docs/theory.md, "Walls and base"). An elastic material has no such bound.
 void hold_with_strength(Wall& base, const std::vector<Material>& materials, const std::vector<int>& on_the_base) {
   base.holding_cohesion = 0.0;
   base.holding_tan_friction = 0.0;
@@ -50,8 +52,10 @@ void hold_with_strength(Wall& base, const std::vector<Material>& materials, cons
       base.holding_cohesion = infinite_friction;
       return;
     }
-    base.holding_cohesion = std::max(base.holding_cohesion, mc->cohesion);
-    base.holding_tan_friction = std::max(base.holding_tan_friction, std::tan(mc->friction_angle));
+    const double sin_phi = std::sin(mc->friction_angle), cos_psi = std::cos(mc->dilatancy_angle);
+    const double davis = cos_psi / (1.0 - sin_phi * std::sin(mc->dilatancy_angle));
+    base.holding_cohesion = std::max(base.holding_cohesion, mc->cohesion * std::cos(mc->friction_angle) * davis);
+    base.holding_tan_friction = std::max(base.holding_tan_friction, sin_phi * davis);
   }
 }
 
@@ -186,7 +190,7 @@ Scene build_step_collapse(const config::SiteConfig& site) {
                                           ? "the material in it at release, carried with the flow"
                                           : "a band of the grid: whatever material is in it") +
                                      (std::isfinite(base.holding_cohesion)
-                                          ? "; held up to the strength of the material on it, c + sigma_n tan(phi))"
+                                          ? "; held up to the strength of the material on it in steady shear, Davis 1968)"
                                           : "; held at rest whatever it takes)"));
   physics.active.push_back(back.kind == WallKind::mirror ? "free-slip back wall (mirror)" : "Coulomb back wall");
   physics.active.push_back(std::string(site.initial.method == config::InitialStress::k0 ? "K0" : "gravity") +

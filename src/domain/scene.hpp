@@ -46,8 +46,9 @@ struct Wall {
   // the normal impulse each took, instead of to the wall's own line of nodes only.
   bool friction_follows_reaction = false;
   // No-slip walls (friction_coefficient infinite): the most shear the wall holds the material with,
-  // per unit area, cohesion + tan_friction * sigma_n (the strength of the material on it); beyond
-  // that the material slips along the wall at that stress. Infinite cohesion: held whatever it takes.
+  // per unit area, cohesion + tan_friction * sigma_n (the steady-shear strength of the material on
+  // it); beyond that the material slips along the wall at that stress. Infinite cohesion: held
+  // whatever it takes.
   double holding_cohesion = std::numeric_limits<double>::infinity();  // Pa
   double holding_tan_friction = 0.0;
 };

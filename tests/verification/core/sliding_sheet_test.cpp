@@ -3,24 +3,24 @@
 // its mean velocity falls linearly at the base's shear over its weight:
 // - Coulomb base, mu = tan(phi_b): du/dt = -g tan(phi_b), whatever T (a rigid block's balance).
 // - C2009's base, no slip under a weak layer (phi_b, c = 1 Pa, psi = 0) one cell thick, held up to
-//   the layer's strength (base.no_slip_limit = "layer_strength"): the shear on the base lies
-//   between the layer's strength in steady shear within it, tau = c cos(phi_b) + sigma_n
-//   sin(phi_b) on the planes of zero extension at psi = 0 (Davis 1968, "Theories of plasticity and
-//   the failure of soil masses"), and the most the base holds it with, c + sigma_n tan(phi_b),
-//   where it slips along the base; sigma_n = rho g T, the sheet's weight. So du/dt lies between
-//   -(g sin(phi_b) + c cos(phi_b) / (rho T)) and -(g tan(phi_b) + c / (rho T)), 1.5 % apart here.
+//   the layer's strength (base.no_slip_limit = "layer_strength"): the layer shears along the base
+//   at its steady-shear strength, which for non-associated plane-strain Mohr-Coulomb flow at
+//   psi = 0 is tau = c cos(phi_b) + sigma_n sin(phi_b) on the planes of zero extension (Davis 1968,
+//   "Theories of plasticity and the failure of soil masses"), sigma_n = rho g T the sheet's weight:
+//   du/dt = -(g sin(phi_b) + c cos(phi_b) / (rho T)), whether the grid resolves the layer's shear
+//   or the layer, thinner than a cell, slips along the base at that strength.
 // Measured: the least-squares slope of the mean velocity over t = 0.05-0.3 s.
 //
 // Until 2026-12-21 the no-slip base held its lowest node row at rest whatever that took
-// (base.no_slip_limit = "none"), and a sheet thinner than two cells failed this: it lies within
+// (base.no_slip_limit = "none"), and every sheet failed this, the ones thinner than two cells even at 25 %: such a sheet lies within
 // that row's support, the base took most of its momentum in the first steps and APIC kept the rest
 // as a linear shear from the base to the node above, which the points follow at a fraction of the
 // node's speed (docs/validation.md, "A sheet ahead of the front"). Measured then (h = 12.5 mm),
 // u at 0.05 s and |du/dt| against Davis's strength: T = h/2: 0.18 m/s, 0.380 m/s2 against 1.802
 // (-78.9 %); T = h: 0.40 m/s, 0.802 against 1.753 (-54.2 %); T = 2h: 0.57 m/s, 1.331 against
 // 1.728 (-23.0 %); T = 4h: 0.60 m/s, 2.048 against 1.715 (+19.4 %). With the layer's strength
-// (2026-12-21): 0.91 m/s at 0.05 s for every T, and 1.824, 1.777, 1.754, 1.731 m/s2 (Coulomb's
-// bound 1.830, 1.780, 1.755, 1.742). On the Coulomb base all four give 1.7278-1.7294 against
+// (2026-12-21): 0.91-0.92 m/s at 0.05 s for every T, and 1.796, 1.750, 1.728, 1.705 m/s2 (-0.3,
+// -0.2, -0.0, -0.6 %). On the Coulomb base all four give 1.7278-1.7294 against
 // g tan(phi_b) = 1.7298.
 #include <gtest/gtest.h>
 
@@ -122,16 +122,12 @@ TEST_P(WeakLayerSheet, DeceleratesAtTheLayersStrength) {
   RecordProperty("speed_at_0.05_s_m_s", std::to_string(slide.speed_after_transient));
   RecordProperty("deceleration_m_s2", std::to_string(slide.deceleration));
   const double thickness = GetParam() * h;
-  const double weight = density * thickness;
-  const double sheared_within = g * std::sin(phi_b) + layer_cohesion * std::cos(phi_b) / weight;
-  const double slipping_on_the_base = g * std::tan(phi_b) + layer_cohesion / weight;
-  // Between the two strengths, with the Coulomb base's 1 % either side (the elastic vibration after
-  // the push, averaged over the fit).
-  EXPECT_GE(slide.deceleration, 0.99 * sheared_within);
-  EXPECT_LE(slide.deceleration, 1.01 * slipping_on_the_base);
+  const double expected = g * std::sin(phi_b) + layer_cohesion * std::cos(phi_b) / (density * thickness);
+  // 1 %, as on the Coulomb base: the sheet's elastic vibration after the push, averaged over the fit.
+  EXPECT_NEAR(slide.deceleration, expected, 0.01 * expected);
   // The base takes no more of the sheet's momentum in its first steps than the strength allows:
   // u(0.05 s) = 1 m/s - 0.05 s x du/dt = 0.91 m/s; held whatever it takes, 0.18-0.60 m/s.
-  EXPECT_NEAR(slide.speed_after_transient, 1.0 - 0.05 * slipping_on_the_base, 0.02);
+  EXPECT_NEAR(slide.speed_after_transient, 1.0 - 0.05 * expected, 0.02);
 }
 
 // The base held at rest whatever it takes (the model before 2026-12-21, kept as an option): the
