@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace runout {
 namespace {
 
@@ -25,11 +27,18 @@ struct BaseColumn {
   const int ghost = geometry.node(column, -1), wall = geometry.node(column, 0), inside = geometry.node(column, 1);
   const double masses[3] = {0.1, 1.0, 2.0};
   const Vec2 velocities[3] = {Vec2(2.0, -0.5), Vec2(2.0, -1.0), Vec2(2.0, -0.5)};
+  static constexpr double dt = 1e-3;
 
-  explicit BaseColumn(bool friction_follows_reaction) {
+  explicit BaseColumn(bool friction_follows_reaction) : BaseColumn(coulomb_base(friction_follows_reaction)) {}
+
+  static domain::Wall coulomb_base(bool friction_follows_reaction) {
     domain::Wall base{.name = "base", .axis = 1, .position = 0.0, .material_side = +1,
                       .kind = domain::WallKind::contact, .friction_coefficient = mu};
     base.friction_follows_reaction = friction_follows_reaction;
+    return base;
+  }
+
+  explicit BaseColumn(const domain::Wall& base) {
     boundaries = core::Boundaries({base}, geometry);
     grid.reset();
     grid.reset(core::NodeBox{-1, geometry.n_cells_x + 1, -1, geometry.n_cells_z + 1});  // the force array
@@ -38,7 +47,6 @@ struct BaseColumn {
       grid.mass[nodes[k]] = masses[k];
       grid.momentum[nodes[k]] = masses[k] * velocities[k];
     }
-    const double dt = 1e-3;
     boundaries.fold(grid, dt);
     for (int node = 0; node < geometry.n_nodes(); ++node) {
       grid.force[node] = grid.mass[node] > 0.0 ? Vec2((grid.momentum[node] + dt * grid.force[node]) / grid.mass[node])
@@ -80,6 +88,54 @@ TEST(CoulombBase, NormalReactionSharesTheImpulseByNode) {
   // The same Coulomb impulse in all, mu times the normal one.
   EXPECT_NEAR(base.tangential_impulse(), mu * 25.0 / 21.0, round_off);
   // The normal components are the wall's, whichever way the friction goes.
+  EXPECT_NEAR(base.grid.velocity[base.wall].y(), 0.0, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.inside].y(), -0.95 / 2.1, round_off);
+}
+
+// C2009's no-slip base on the same column. Free-slip image (the fold): j = 1 gets the ghost's
+// tangential momentum 0.2, so v_f = 2 on all three nodes. The no-slip image would give v_n = 0 on
+// the wall node, 2 - 2 (0.2) / 2.1 = 2 - 0.4/2.1 on j = 1 and minus that on the ghost, taking
+// 2 + 2 (0.4/2.1) + 0.1 (4 - 0.4/2.1) = 2.4 + 0.76/2.1 of the real material's tangential momentum.
+domain::Wall no_slip_base(double holding_cohesion, double holding_tan_friction) {
+  domain::Wall base{.name = "base", .axis = 1, .position = 0.0, .material_side = +1,
+                    .kind = domain::WallKind::contact, .friction_coefficient = std::numeric_limits<double>::infinity()};
+  base.holding_cohesion = holding_cohesion;
+  base.holding_tan_friction = holding_tan_friction;
+  return base;
+}
+
+constexpr double no_slip_impulse = 2.4 + 0.76 / 2.1;
+
+TEST(NoSlipBase, HeldWhateverItTakesStopsTheWallNodeAndReversesTheGhost) {
+  const BaseColumn base(no_slip_base(std::numeric_limits<double>::infinity(), 0.0));
+  EXPECT_NEAR(base.grid.velocity[base.wall].x(), 0.0, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.inside].x(), 2.0 - 0.4 / 2.1, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.ghost].x(), -(2.0 - 0.4 / 2.1), round_off);
+  EXPECT_NEAR(base.tangential_impulse(), no_slip_impulse, round_off);
+}
+
+TEST(NoSlipBase, HeldWithAStrengthThatSufficesIsTheSameWall) {
+  // tan(delta*) = 10: at most 10 x 25/21 = 11.9, more than the 2.76 the no-slip image takes.
+  const BaseColumn held(no_slip_base(0.0, 10.0));
+  const BaseColumn always(no_slip_base(std::numeric_limits<double>::infinity(), 0.0));
+  for (const int node : {held.ghost, held.wall, held.inside}) {
+    EXPECT_NEAR(held.grid.velocity[node].x(), always.grid.velocity[node].x(), round_off);
+    EXPECT_NEAR(held.grid.velocity[node].y(), always.grid.velocity[node].y(), round_off);
+  }
+}
+
+TEST(NoSlipBase, HeldWithTooLittleStrengthSlipsWithTheImpulseTheStrengthAllows) {
+  // c* = 0.1 Pa and tan(delta*) = 0.5: at most 0.5 (25/21) + 0.1 x 1 m x dt, so the blend takes the
+  // share held = limit / (2.4 + 0.76/2.1) of the no-slip state.
+  const double cohesion = 0.1, tan_friction = 0.5;
+  const BaseColumn base(no_slip_base(cohesion, tan_friction));
+  const double limit = tan_friction * 25.0 / 21.0 + cohesion * 1.0 * BaseColumn::dt;
+  const double held = limit / no_slip_impulse;
+  EXPECT_NEAR(base.tangential_impulse(), limit, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.wall].x(), (1.0 - held) * 2.0, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.inside].x(), 2.0 - held * 0.4 / 2.1, round_off);
+  EXPECT_NEAR(base.grid.velocity[base.ghost].x(), (1.0 - held) * 2.0 - held * (2.0 - 0.4 / 2.1), round_off);
+  // The normal components are the wall's, as on the Coulomb base.
   EXPECT_NEAR(base.grid.velocity[base.wall].y(), 0.0, round_off);
   EXPECT_NEAR(base.grid.velocity[base.inside].y(), -0.95 / 2.1, round_off);
 }

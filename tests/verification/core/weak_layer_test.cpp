@@ -13,7 +13,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cmath>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
@@ -75,6 +78,30 @@ TEST(WeakLayer, BandWeakensWhateverIsInItAndCarriedLayerKeepsItsMaterial) {
       EXPECT_GT(later.own_below_top, 0);
     }
   }
+}
+
+// What the no-slip base holds the material with (docs/theory.md, "Walls and base"): the steady-shear
+// strength of Davis (1968), c cos(phi) + sigma_n sin(phi) at psi = 0, of the materials that can lie
+// on the base: the band's weakened copy alone (phi_b = 10 deg, c = 1 Pa), or with a carried layer
+// the column's own material too (phi = 30 deg, c = 1 Pa), the larger of each term. With
+// base.no_slip_limit = "none" it holds whatever it takes.
+TEST(WeakLayer, BaseHoldsWithTheSteadyShearStrengthOfWhatCanLieOnIt) {
+  const auto base_of = [](const domain::Scene& scene) {
+    for (const auto& wall : scene.walls) {
+      if (wall.name == std::string("base")) return wall;
+    }
+    throw std::runtime_error("no base");
+  };
+  const double phi_b = 10.0 * M_PI / 180.0, phi = 30.0 * M_PI / 180.0, c = 1.0;
+  const domain::Wall band = base_of(domain::build_scene(weak_layer_site(config::LayerKind::band)));
+  EXPECT_NEAR(band.holding_cohesion, c * std::cos(phi_b), 1e-12);  // exact but for the sines' rounding
+  EXPECT_NEAR(band.holding_tan_friction, std::sin(phi_b), 1e-12);
+  const domain::Wall carried = base_of(domain::build_scene(weak_layer_site(config::LayerKind::material)));
+  EXPECT_NEAR(carried.holding_cohesion, c * std::cos(phi_b), 1e-12);  // cos(10) > cos(30)
+  EXPECT_NEAR(carried.holding_tan_friction, std::sin(phi), 1e-12);
+  config::SiteConfig site = weak_layer_site(config::LayerKind::band);
+  site.base.no_slip_limit = config::NoSlipLimit::none;
+  EXPECT_TRUE(std::isinf(base_of(domain::build_scene(site)).holding_cohesion));
 }
 
 }  // namespace
