@@ -221,8 +221,10 @@ std::vector<SiteKey> make_site_keys() {
           "base.no_slip_limit", {"layer_strength", "none"}, [](auto& s) -> auto& { return s.base.no_slip_limit; },
           "What limits the weak layer's no-slip base (weak_layer only): the layer's strength (the base's shear "
           "reaction is at most the steady-shear strength of the material on it, c cos(phi) + sigma_n sin(phi) at "
-          "psi = 0, so a layer thinner than a cell slips there), or nothing (the lowest node row held at rest whatever it takes; the model before 2026-12-21)."),
-      std::string("none"), std::function<bool(const S&)>([](const S& s) { return s.base.model == BaseModel::weak_layer; })));
+          "psi = 0, so a layer thinner than a cell slips there), or nothing (the lowest node row held at rest "
+          "whatever it takes; the model before 2026-12-21)."),
+      std::string("none"),
+      std::function<bool(const S&)>([](const S& s) { return s.base.model == BaseModel::weak_layer; })));
   // [walls]
   keys.push_back(real<S>("walls.back_friction_angle_deg", degree, closed(0, 89),
                          [](auto& s) -> auto& { return s.walls.back_friction_angle; },

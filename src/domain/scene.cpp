@@ -49,7 +49,7 @@ void hold_with_strength(Wall& base, const std::vector<Material>& materials, cons
   for (const int id : on_the_base) {
     const auto* mc = std::get_if<MohrCoulomb>(&materials[id].model);
     if (mc == nullptr) {
-      base.holding_cohesion = infinite_friction;
+      base.holding_cohesion = std::numeric_limits<double>::infinity();
       return;
     }
     const double sin_phi = std::sin(mc->friction_angle), cos_psi = std::cos(mc->dilatancy_angle);
