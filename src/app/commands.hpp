@@ -40,6 +40,9 @@ int run_study(const StudyOptions& options);
 int check_site(const CheckOptions& options);
 
 std::string version_text();
+// Whether outputs or a checkpoint with this provenance came from another runout than this one
+// (another version or git revision).
+bool written_by_another_runout(const std::string& version, const std::string& revision);
 std::string join_arguments(int argc, char** argv);
 
 }  // namespace runout::app

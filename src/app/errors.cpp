@@ -46,6 +46,10 @@ void create_output_folder(const std::filesystem::path& folder) {
 
 std::string version_text() { return std::string(RUNOUT_VERSION) + " (" + git_revision() + ")"; }
 
+bool written_by_another_runout(const std::string& version, const std::string& revision) {
+  return version != RUNOUT_VERSION || revision != git_revision();
+}
+
 std::string join_arguments(int argc, char** argv) {
   std::string line;
   for (int k = 0; k < argc; ++k) {

@@ -191,10 +191,6 @@ long debug_interrupt_step() {
   return step;
 }
 
-// Whether a checkpoint's provenance names another runout than this one (version or git revision).
-bool written_by_another_runout(const io::RunProvenance& provenance) {
-  return provenance.version != RUNOUT_VERSION || provenance.git_revision != git_revision();
-}
 
 // The checkpoint of the run in `folder`, checked against the site before anything there changes:
 // a missing, damaged or foreign checkpoint stops the command (status 2), never a fresh start.
@@ -224,7 +220,7 @@ io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteCo
     // The hash covers every key's effective value, so a runout with other defaults can hash the
     // same site file differently (docs/sites.md, "The configuration hash").
     const std::string writer =
-        written_by_another_runout(saved)
+        written_by_another_runout(saved.version, saved.git_revision)
             ? "; the checkpoint was written by runout " + saved.version + " (git " + saved.git_revision +
                   "), whose site keys or defaults may differ from this one's (" + version_text() +
                   "): if the site is the same, resume with that runout"
@@ -345,7 +341,7 @@ int run(const RunOptions& options) {
     recorder.restore(resumed->samples, resumed->initial_mass, resumed->initial_volume);
     outputs.resume(resumed->outputs, recorder);
     outputs.log("resumed from " + provenance.resumed_from);
-    if (written_by_another_runout(resumed->provenance)) {
+    if (written_by_another_runout(resumed->provenance.version, resumed->provenance.git_revision)) {
       const std::string warning = "the checkpoint was written by runout " + resumed->provenance.version + " (" +
                                   resumed->provenance.git_revision + "): the run continues, but not necessarily "
                                   "as that version would have continued it";

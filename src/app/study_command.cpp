@@ -97,6 +97,22 @@ struct PlannedCase {
 
 enum class CaseState { done, resumable, fresh };
 
+// What the log says of a finished case kept from another runout: the study keys its cases on the
+// configuration alone, so a case run by other code under the same configuration is kept too.
+std::string kept_from_another_runout(const fs::path& folder) {
+  try {
+    std::ifstream in(folder / "metrics.json");
+    const nlohmann::json provenance = nlohmann::json::parse(in).at("provenance");
+    const std::string version = provenance.at("runout_version"), revision = provenance.at("git_revision");
+    if (!written_by_another_runout(version, revision)) return {};
+    return " (run by runout " + version + " (" + revision + "), not by this " + version_text() +
+           ": the same configuration, perhaps not the same code; delete " + folder.string() +
+           " to run it with this one)";
+  } catch (const std::exception&) {
+    return {};  // state_of read it a moment ago; a file gone since has no provenance to tell
+  }
+}
+
 CaseState state_of(const fs::path& folder, const std::string& config_hash) {
   const fs::path metrics = folder / "metrics.json";
   if (fs::exists(metrics)) {
@@ -361,7 +377,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     std::ostringstream line;
     line << "[rank " << ranks.rank() << ", " << position << "/" << queue.size() << "] " << entry.study_case.id << ": ";
     if (state == CaseState::done) {
-      std::cout << line.str() << "done earlier, kept\n" << std::flush;
+      std::cout << line.str() << "done earlier, kept" << kept_from_another_runout(case_folder) << "\n" << std::flush;
       continue;
     }
     RunOptions run;

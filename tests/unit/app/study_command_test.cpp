@@ -2,7 +2,8 @@
 // under a second a case):
 // - every case's numbers equal those of the same `runout run ... --set ...` in its own process
 //   (the independent path: no study code), bit for bit, and cases.csv lists them;
-// - the same command again keeps every finished case and changes no file;
+// - the same command again keeps every finished case and changes no file, and says so of a case
+//   another runout ran;
 // - a study interrupted in a case (SIGINT) exits 130, and the same command resumes that case from
 //   its checkpoint and ends with the uninterrupted study's numbers;
 // - a bad study file, a case whose overrides the site rejects, or an unknown --group: status 2,
@@ -97,6 +98,19 @@ TEST(Study, EveryCaseEqualsItsOwnRunAndASecondCallKeepsThem) {
   EXPECT_EQ(again.exit_status, 0) << again.err;
   EXPECT_NE(again.out.find("size_2: done earlier, kept"), std::string::npos) << again.out;
   EXPECT_TRUE(snapshot(scratch / "out") == before) << "a second call changed files";
+  // A case another runout ran under the same configuration is kept too (the study keys cases on
+  // the configuration), and the log names that runout and how to run the case again.
+  const fs::path metrics = scratch / "out" / "cases" / "size_2" / "metrics.json";
+  json edited = json::parse(read_whole_file(metrics));
+  edited["provenance"]["git_revision"] = "0123456789ab";
+  write_whole_file(metrics, edited.dump(2));
+  const auto third = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string()}, scratch.path());
+  EXPECT_EQ(third.exit_status, 0) << third.err;
+  EXPECT_NE(third.out.find("size_2: done earlier, kept (run by runout " + std::string(edited["provenance"]["runout_version"]) +
+                           " (0123456789ab), not by this "),
+            std::string::npos)
+      << third.out;
+  EXPECT_NE(third.out.find("size_1: done earlier, kept\n"), std::string::npos) << third.out;
 }
 
 // A case whose flow runs into the end of its domain (the end wall 0.1 m beyond the gate; see
