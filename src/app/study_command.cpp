@@ -97,23 +97,9 @@ struct PlannedCase {
 
 enum class CaseState { done, resumable, fresh };
 
-// What the log says of a finished case kept from another runout: the study keys its cases on the
-// configuration alone, so a case run by other code under the same configuration is kept too.
-std::string kept_from_another_runout(const fs::path& folder) {
-  try {
-    std::ifstream in(folder / "metrics.json");
-    const nlohmann::json provenance = nlohmann::json::parse(in).at("provenance");
-    const std::string version = provenance.at("runout_version"), revision = provenance.at("git_revision");
-    if (!written_by_another_runout(version, revision)) return {};
-    return " (run by runout " + version + " (" + revision + "), not by this " + version_text() +
-           ": the same configuration, perhaps not the same code; delete " + folder.string() +
-           " to run it with this one)";
-  } catch (const std::exception&) {
-    return {};  // state_of read it a moment ago; a file gone since has no provenance to tell
-  }
-}
-
-CaseState state_of(const fs::path& folder, const std::string& config_hash) {
+// `kept_note`, for a case kept as done: what the log says when another runout ran it (the study
+// keys its cases on the configuration alone, so a case run by other code is kept too).
+CaseState state_of(const fs::path& folder, const std::string& config_hash, std::string* kept_note = nullptr) {
   const fs::path metrics = folder / "metrics.json";
   if (fs::exists(metrics)) {
     try {
@@ -121,10 +107,17 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash) {
       const nlohmann::json json = nlohmann::json::parse(in);
       const auto& provenance = json.at("provenance");
       const std::string stop_reason = json.at("stop_reason");
+      const std::string version = provenance.value("runout_version", "");
+      const std::string revision = provenance.value("git_revision", "");
       // A failed case is kept only while the same runout would fail it again.
       const bool failed = stop_reason.rfind("simulation failed", 0) == 0;
       if (provenance.at("config_hash") == config_hash && stop_reason != "interrupted" &&
-          (!failed || provenance.at("git_revision") == git_revision())) {
+          (!failed || revision == git_revision())) {
+        if (kept_note && written_by_another_runout(version, revision)) {
+          *kept_note = " (run by runout " + version + " (" + revision + "), not by this " + version_text() +
+                       ": the same configuration, perhaps not the same code; delete " + folder.string() +
+                       " to run it with this one)";
+        }
         return CaseState::done;
       }
     } catch (const std::exception&) {
@@ -373,11 +366,12 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     const PlannedCase& entry = *next;
     ++position;
     const fs::path case_folder = folder / "cases" / entry.study_case.id;
-    const CaseState state = state_of(case_folder, entry.config_hash);
+    std::string kept_note;
+    const CaseState state = state_of(case_folder, entry.config_hash, &kept_note);
     std::ostringstream line;
     line << "[rank " << ranks.rank() << ", " << position << "/" << queue.size() << "] " << entry.study_case.id << ": ";
     if (state == CaseState::done) {
-      std::cout << line.str() << "done earlier, kept" << kept_from_another_runout(case_folder) << "\n" << std::flush;
+      std::cout << line.str() << "done earlier, kept" << kept_note << "\n" << std::flush;
       continue;
     }
     RunOptions run;

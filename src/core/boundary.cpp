@@ -31,6 +31,18 @@ void slow_down(double& v_tangent, double impulse, double mass) {
   v_tangent -= std::copysign(std::min(std::abs(v_tangent), impulse / mass), v_tangent);
 }
 
+// The tangential values (momenta or velocities) on one column across a wall that holds with a
+// strength: the free-slip fold's on the wall node and the node inside, the no-slip image's on the
+// node inside, blended by the share `held` of the no-slip state (Boundaries::hold); the no-slip
+// state has the wall node at rest and the ghost against the node inside.
+struct HeldColumn {
+  double wall, inside, ghost;
+};
+HeldColumn blend(double wall_free, double inside_free, double inside_held_still, double held) {
+  return {(1.0 - held) * wall_free, inside_free + held * (inside_held_still - inside_free),
+          (1.0 - held) * inside_free - held * inside_held_still};
+}
+
 bool no_slip(const WallState& state) { return !std::isfinite(state.wall.friction_coefficient); }
 
 // A no-slip wall that holds the material with at most its strength (Wall::holding_cohesion).
@@ -197,13 +209,14 @@ void Boundaries::fold_momentum(Grid& grid) const {
     std::size_t g = 0;
     for (const auto& contact : steps_[w].contacts) {
       const double held = steps_[w].held[contact.along];
-      grid.momentum[node_at(grid_, state, 0, contact.along)][tangent] *= 1.0 - held;
+      double& wall = grid.momentum[node_at(grid_, state, 0, contact.along)][tangent];
+      const double wall_free = wall;
       for (int k = 1; k <= GridGeometry::ghost; ++k) {
         double& inside = grid.momentum[node_at(grid_, state, k, contact.along)][tangent];
-        const double free = inside;
-        const double held_still = free - 2.0 * ghost_momentum[w][g++];
-        inside = free + held * (held_still - free);
-        grid.momentum[node_at(grid_, state, -k, contact.along)][tangent] = (1.0 - held) * free - held * held_still;
+        const HeldColumn column = blend(wall_free, inside, inside - 2.0 * ghost_momentum[w][g++], held);
+        wall = column.wall;
+        inside = column.inside;
+        grid.momentum[node_at(grid_, state, -k, contact.along)][tangent] = column.ghost;
       }
     }
   }
@@ -218,9 +231,8 @@ void Boundaries::fold_momentum(Grid& grid) const {
 double Boundaries::hold(Grid& grid, const Contact& contact, int tangent, double limit) const {
   constexpr int c = GridGeometry::ghost;
   const NodeBefore& wall = contact.nodes[c];
-  double free[c + 1], held_still[c + 1];
+  double free[c + 1] = {}, held_still[c + 1] = {};  // [0]: the wall node, at rest when held still
   free[0] = grid.velocity[wall.node][tangent];
-  held_still[0] = 0.0;
   double impulse = -wall.mass * free[0];
   for (int k = 1; k <= c; ++k) {
     const NodeBefore& inside = contact.nodes[c + k];
@@ -231,10 +243,11 @@ double Boundaries::hold(Grid& grid, const Contact& contact, int tangent, double 
     impulse += inside.mass * (held_still[k] - free[k]) + ghost.mass * (-held_still[k] - free[k]);
   }
   const double held = std::abs(impulse) <= limit ? 1.0 : limit / std::abs(impulse);
-  grid.velocity[wall.node][tangent] = (1.0 - held) * free[0];
   for (int k = 1; k <= c; ++k) {
-    grid.velocity[contact.nodes[c + k].node][tangent] = free[k] + held * (held_still[k] - free[k]);
-    grid.velocity[contact.nodes[c - k].node][tangent] = (1.0 - held) * free[k] - held * held_still[k];
+    const HeldColumn column = blend(free[0], free[k], held_still[k], held);
+    grid.velocity[wall.node][tangent] = column.wall;
+    grid.velocity[contact.nodes[c + k].node][tangent] = column.inside;
+    grid.velocity[contact.nodes[c - k].node][tangent] = column.ghost;
   }
   return held;
 }
