@@ -858,6 +858,17 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
                               *schema::find_site_key("base.layer_thickness_m")));
     }
   }
+  // A limit below the spacing at seeding would split every point at the first step, and its halves
+  // again, until they lie closer than the limit: a finer seeding asked for in the wrong key.
+  if (site.grid.split_spacing_cells > 0.0 && site.grid.split_spacing_cells * site.grid.points_per_cell < 1.0) {
+    const Entry* where = document.find("grid.split_spacing_cells");
+    throw ConfigError(where ? where->file : document.file, where ? where->line : 0, "grid.split_spacing_cells",
+                      about("must be 0 (points never split) or at least 1 / points_per_cell = " +
+                                format_number(1.0 / site.grid.points_per_cell) + ", the spacing at seeding (got " +
+                                format_number(site.grid.split_spacing_cells) +
+                                "); for more points from the start raise grid.points_per_cell",
+                            *schema::find_site_key("grid.split_spacing_cells")));
+  }
   if (site.step.domain_length > 0.0 && site.step.domain_length <= column_width) {
     const Entry* domain = document.find("step.domain_length_m");
     throw ConfigError(domain->file, domain->line, domain->path,

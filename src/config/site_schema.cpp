@@ -245,6 +245,14 @@ std::vector<SiteKey> make_site_keys() {
   keys.push_back(choice<S, Seeding>("grid.seeding", {"gmsh", "lattice"},
                                     [](auto& s) -> auto& { return s.grid.seeding; },
                                     "Point seeding: gmsh quadrilaterals of size h/n, or a clipped regular lattice."));
+  keys.push_back(added_later(
+      real<S>("grid.split_spacing_cells", dimensionless, closed(0, 100),
+              [](auto& s) -> auto& { return s.grid.split_spacing_cells; },
+              "A point splits in two along its stretch where the points around it lie further apart than this "
+              "many cells (its share of material, carried by the flow, measured as a reduced lattice basis; "
+              "docs/theory.md). 0 = points never split. Otherwise at least 1 / points_per_cell, the spacing at "
+              "seeding."),
+      0.0));
   // [solver]
   keys.push_back(choice<S, TransferScheme>("solver.scheme", {"usl", "musl"},
                                            [](auto& s) -> auto& { return s.solver.scheme; },

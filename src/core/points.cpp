@@ -1,5 +1,7 @@
 #include "core/points.hpp"
 
+#include <cmath>
+
 #include "core/grid.hpp"
 
 namespace runout::core {
@@ -18,6 +20,27 @@ void Points::add(const Vec2& position, double area, double density, int material
   opening.push_back(0.0);
   material.push_back(material_id);
   zone.push_back(zone_id);
+  const double side = std::sqrt(area);
+  domain.push_back(side * Mat2::Identity());
+}
+
+std::size_t Points::append_copy(std::size_t p) {
+  const std::size_t copy = x.size();
+  id.push_back(static_cast<std::int32_t>(copy));
+  x.push_back(x[p]);
+  x_start.push_back(x_start[p]);
+  v.push_back(v[p]);
+  C.push_back(C[p]);
+  J.push_back(J[p]);
+  mass.push_back(mass[p]);
+  volume0.push_back(volume0[p]);
+  sigma.push_back(sigma[p]);
+  eps_p.push_back(eps_p[p]);
+  opening.push_back(opening[p]);
+  material.push_back(material[p]);
+  zone.push_back(zone[p]);
+  domain.push_back(domain[p]);
+  return copy;
 }
 
 void Points::reserve(std::size_t n) {
@@ -34,6 +57,7 @@ void Points::reserve(std::size_t n) {
   material.reserve(n);
   zone.reserve(n);
   id.reserve(n);
+  domain.reserve(n);
 }
 
 namespace {
@@ -62,6 +86,7 @@ void permute(Points& points, const std::vector<std::int32_t>& order, const Permu
   permute_field(points.material, order, scratch.integer);
   permute_field(points.zone, order, scratch.integer);
   permute_field(points.id, order, scratch.integer);
+  permute_field(points.domain, order, scratch.mat2);
 }
 
 void shrink_to_fit(Points& points) {
@@ -78,6 +103,7 @@ void shrink_to_fit(Points& points) {
   points.material.shrink_to_fit();
   points.zone.shrink_to_fit();
   points.id.shrink_to_fit();
+  points.domain.shrink_to_fit();
 }
 
 }  // namespace runout::core

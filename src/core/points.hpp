@@ -21,12 +21,18 @@ struct Points {
   std::vector<double> opening;     // volumetric strain opened at the tension cut-off, not yet closed
   std::vector<std::int32_t> material;  // index into the scene's materials
   std::vector<std::int32_t> zone;      // index into the scene's zones
-  std::vector<std::int32_t> id;        // the point's number at seeding: its name in every frame,
-                                       // although the solver reorders the arrays for locality
+  std::vector<std::int32_t> id;        // the point's number: its name in every frame, although the
+                                       // solver reorders the arrays for locality (0 .. n - 1; the
+                                       // seeding order, then a split point's second half the next)
+  std::vector<Mat2> domain;            // edges (columns) of the point's share of material, m: the
+                                       // square of its area at seeding, carried by each step's
+                                       // increment as a reduced basis (core/splitting.hpp)
 
   std::size_t size() const { return x.size(); }
   double volume(std::size_t p) const { return volume0[p] * J[p]; }
   void add(const Vec2& position, double area, double density, int material_id, int zone_id);
+  // Appends a copy of point p, every field, as point size() with the next id; returns its index.
+  std::size_t append_copy(std::size_t p);
   void reserve(std::size_t n);  // room for n points in every field (exactly: no growth by doubling)
 };
 

@@ -14,6 +14,7 @@
 #include "core/kinematics.hpp"
 #include "core/reduction.hpp"
 #include "core/shape.hpp"
+#include "core/splitting.hpp"
 #include "geometry/seeding.hpp"
 
 namespace runout::core {
@@ -70,6 +71,7 @@ Simulation::Simulation(const domain::Scene& scene)
   apic_ = solver.transfer == config::VelocityTransfer::apic;
   flip_ = solver.flip_fraction;
   usl_ = solver.scheme == config::TransferScheme::usl;
+  split_spacing_ = scene.grid.split_spacing;
   fbar_ = solver.fbar;
   cfl_ = solver.cfl;
   if (solver.threads > 0) omp_set_num_threads(solver.threads);
@@ -357,8 +359,10 @@ void Simulation::commit_new_state(double dt) {
   const auto n = static_cast<std::int64_t>(points_.size());
 #pragma omp parallel for schedule(static) if (worth_parallel(points_.size()))
   for (std::int64_t p = 0; p < n; ++p) {
-    points_.J[p] = next_volume_ratio(points_.J[p], deformation_increment(p, dt));
+    const Mat2 dF = deformation_increment(p, dt);
+    points_.J[p] = next_volume_ratio(points_.J[p], dF);
     limit_opening(points_.J[p], work_.opening_next[p], max_opening);
+    points_.domain[p] = reduced_lattice_basis(dF * points_.domain[p]);
     points_.x[p] = next_position(grid_.geometry, points_.x[p], work_.v_next[p], dt);
   }
   std::swap(points_.v, work_.v_next);
@@ -479,12 +483,21 @@ TransferResult Simulation::transfer_to_points(bool relaxing) {
   return transfer;
 }
 
+// After release only: the K0 state is not stretched, and a checkpoint's points are those after it.
+void Simulation::split_points() {
+  const std::size_t n_split = split_stretched_points(points_, split_spacing_, boundaries_.walls());
+  if (n_split == 0) return;
+  n_split_ += static_cast<long>(n_split);
+  work_.resize(points_.size(), grid_.geometry);
+}
+
 void Simulation::check_and_commit(double dt, const StepSums& sums, const TransferResult& transfer) {
   check_new_state(dt, sums);
   commit_new_state(dt);
   if (recording_) {
     internal_work_ += sums.internal_work;
     transfer_dissipation_ += step_transfer_loss_;
+    if (split_spacing_ > 0.0) split_points();
   }
   max_speed_ = transfer.max_speed;
 }
@@ -629,11 +642,15 @@ SimulationState Simulation::state_without_points() const {
 }
 
 void Simulation::restore(const SimulationState& state) {
-  if (state.points.size() != points_.size()) {
+  // Split points (grid.split_spacing_cells) add to the seeded ones; nothing takes any away.
+  const bool splits = split_spacing_ > 0.0;
+  if (splits ? state.points.size() < points_.size() : state.points.size() != points_.size()) {
     throw std::invalid_argument("the saved state holds " + std::to_string(state.points.size()) +
                                 " points, the scene seeds " + std::to_string(points_.size()) +
+                                (splits ? " (and splits some)" : "") +
                                 ": it comes from another site or other settings");
   }
+  const std::size_t n_seeded = points_.size();
   if (state.walls.size() != boundaries_.walls().size()) {
     throw std::invalid_argument("the saved state holds " + std::to_string(state.walls.size()) +
                                 " walls, the scene has " + std::to_string(boundaries_.walls().size()));
@@ -650,9 +667,10 @@ void Simulation::restore(const SimulationState& state) {
                         saved.J.size() == n && saved.mass.size() == n && saved.volume0.size() == n &&
                         saved.sigma.size() == n && saved.eps_p.size() == n && saved.opening.size() == n &&
                         saved.material.size() == n &&
-                        saved.zone.size() == n && saved.id.size() == n;
+                        saved.zone.size() == n && saved.id.size() == n && saved.domain.size() == n;
   if (!complete) throw std::invalid_argument("the saved state's point fields differ in length");
   points_ = saved;
+  n_split_ = static_cast<long>(n - n_seeded);
   boundaries_.walls() = state.walls;
   prepare_points();
   total_mass_ = state.total_mass;

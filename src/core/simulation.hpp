@@ -109,6 +109,8 @@ class Simulation {
   const domain::Scene& scene() const { return scene_; }
   const std::vector<WallState>& walls() const { return boundaries_.walls(); }
   double initial_volume() const { return initial_volume_; }
+  // Points split in two since release (grid.split_spacing_cells); points().size() grew as much.
+  long points_split() const { return n_split_; }
   // The state after release, to checkpoint; restore() continues from it instead of
   // form_initial_state() (the scene must be the one the state came from: same points and walls).
   SimulationState state() const;
@@ -163,6 +165,7 @@ class Simulation {
   Mat2 deformation_increment(std::size_t p, double dt) const;
   void check_new_state(double dt, const StepSums& sums) const;
   void commit_new_state(double dt);
+  void split_points();
   void mark_release();
   double potential_of(const Vec2& x, double mass) const { return -mass * gravity_.dot(x); }
 
@@ -178,6 +181,8 @@ class Simulation {
   bool usl_ = true;
   bool fbar_ = true;
   double cfl_ = 0.3;
+  double split_spacing_ = 0.0;   // grid.split_spacing_cells in m; 0 = points never split
+  long n_split_ = 0;             // points split since release
   double wave_speed_ = 0.0;      // largest p-wave speed of the materials, m/s
   double time_ = 0.0;
   long n_steps_ = 0;

@@ -85,6 +85,7 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   scene.grid.n_cells_z = static_cast<int>(std::ceil(1.05 * step.height / h)) + 2;
   scene.grid.shape = site.grid.shape;
   scene.grid.points_per_cell = site.grid.points_per_cell;
+  scene.grid.split_spacing = site.grid.split_spacing_cells * scene.grid.cell_size;
   scene.grid.seeding = site.grid.seeding;
 
   for (config::MaterialConfig material_file : site.materials) {

@@ -70,6 +70,7 @@ struct GridSpec {
   config::ShapeFunction shape = config::ShapeFunction::bspline2;
   int points_per_cell = 2;
   config::Seeding seeding = config::Seeding::gmsh;
+  double split_spacing = 0.0;  // m: a point splits in two where its neighbours lie further apart; 0 = never
 };
 
 struct Physics {

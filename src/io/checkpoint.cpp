@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <system_error>
 #include <utility>
@@ -272,7 +273,8 @@ void write_points(hid_t file, const core::Points& points) {
   write_array(group, "opening", points.opening, 1, "1 (volumetric strain opened at the tension cut-off)");
   write_array(group, "material", points.material, 1, "index into the scene's materials");
   write_array(group, "zone", points.zone, 1, "index into the scene's zones");
-  write_array(group, "id", points.id, 1, "the point's number at seeding");
+  write_array(group, "id", points.id, 1, "the point's number (seeding order, then split halves)");
+  write_matrices(group, "domain", points.domain, "m (edges of the point's share of material, columns)");
 }
 
 void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
@@ -560,6 +562,16 @@ core::Points read_points(const Reader& reader, hid_t file) {
   points.material = reader.array<std::int32_t>(group, where, "material", 1, n);
   points.zone = reader.array<std::int32_t>(group, where, "zone", 1, n);
   points.id = reader.array<std::int32_t>(group, where, "id", 1, n);
+  // Written since grid.split_spacing_cells (2026-12-21); before it no point split, and the edges
+  // are taken as a square of the point's present area.
+  if (H5Lexists(group, "domain", H5P_DEFAULT) > 0) {
+    points.domain = unflatten_matrices(reader.array<double>(group, where, "domain", 4, n));
+  } else {
+    points.domain.resize(points.x.size());
+    for (std::size_t p = 0; p < points.x.size(); ++p) {
+      points.domain[p] = std::sqrt(points.volume0[p] * points.J[p]) * Mat2::Identity();
+    }
+  }
   return points;
 }
 

@@ -297,6 +297,8 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("energy", energy)
       .set("initial_state", initial)
       .set("n_points", s.n_points)
+      .set("n_points_seeded", s.n_points - s.n_points_split)
+      .set("n_points_split", s.n_points_split)
       .set("n_cells", s.n_cells)
       .set("n_steps", s.n_steps)
       .set("cell_size_m", scene.grid.cell_size)

@@ -113,6 +113,7 @@ Summary Recorder::summary(const core::Simulation& simulation, const std::string&
   }
   out.gravity_work = simulation.energies().gravity_work;
   out.n_points = static_cast<long>(points.size());
+  out.n_points_split = simulation.points_split();
   out.n_cells = simulation.grid().geometry.n_cells();
   out.n_steps = simulation.n_steps();
   out.stop_reason = stop_reason;

@@ -60,7 +60,8 @@ struct Summary {
   double max_energy_residual = 0.0;     // J/m, largest |residual| over the run
   double gravity_work = 0.0;            // J/m at the end
   double max_grid_mass_error = 0.0;
-  long n_points = 0, n_cells = 0, n_steps = 0;
+  long n_points = 0, n_cells = 0, n_steps = 0;   // n_points at the end: seeded and split
+  long n_points_split = 0;                        // points split in two since release
   std::string stop_reason;
 };
 

@@ -1,12 +1,14 @@
 """What a change of the code moved: the cases two study outputs share, side by side.
 
-    /usr/bin/python3 tests/validation/compare_studies.py BEFORE AFTER [--group NAME]
+    /usr/bin/python3 tests/validation/compare_studies.py BEFORE AFTER [--group NAME] [--other-settings]
 
 BEFORE and AFTER are `runout study` output folders (each with cases/CASE/metrics.json). For every
 case that finished in both, prints a Markdown table of dL, H_fin, the 99 %-mass front, t_fin (as
 metrics.json holds them), the volume change and the steps, before and after, with the relative
 differences; then the largest and the median |difference| of each. Cases whose configuration hash
-differs are named and left out: they are different inputs, not the same case run by other code.
+differs are named and left out: they are different inputs, not the same case run by other code;
+with --other-settings they are compared too (a study run again with a `--set`, to measure what
+the setting moves).
 """
 import argparse
 import json
@@ -46,6 +48,8 @@ def main():
     parser.add_argument("before")
     parser.add_argument("after")
     parser.add_argument("--group", help="only the cases of this study group")
+    parser.add_argument("--other-settings", action="store_true",
+                        help="compare cases of the same name whose settings (configuration hash) differ")
     args = parser.parse_args()
     before, after = finished_cases(args.before, args.group), finished_cases(args.after, args.group)
     shared = [name for name in before if name in after]
@@ -60,7 +64,7 @@ def main():
     differences = {key: [] for key, _ in QUANTITIES}
     for name in shared:
         b, a = before[name], after[name]
-        if b["provenance"]["config_hash"] != a["provenance"]["config_hash"]:
+        if b["provenance"]["config_hash"] != a["provenance"]["config_hash"] and not args.other_settings:
             print(f"(left out: {name}, its configuration hash differs)", file=sys.stderr)
             continue
         row = [name]

@@ -590,13 +590,15 @@ TEST(ShortDomain, TheRunSaysTheEndHeldTheFlow) {
 // volume; 1 % of slack for the bins' staircase at the surface's slopes.
 TEST(TallColumn, TheRunSaysWhenItsPointsLieInLines) {
   ScratchFolder scratch("tall_column");
-  for (const int n : {2, 3}) {
-    const fs::path out = scratch.path() / ("ppc" + std::to_string(n));
+  // Points a cell, and the spacing beyond which a point splits (cells; 0: never).
+  for (const auto& [n, split] : {std::pair{2, 0.0}, {3, 0.0}, {2, 1.0}}) {
+    const std::string name = "ppc" + std::to_string(n) + (split > 0.0 ? "_split" : "");
+    const fs::path out = scratch.path() / name;
     const ProcessResult result = run_runout(
         {"run", test_data("sites/tiny_step").string(), "-o", out.string(), "--set", "step.height_m=1.0", "--set",
          "step.aspect_ratio=10", "--set", "grid.cell_size_m=0.025", "--set", "step.domain_length_m=0", "--set",
          "solver.end_time_s=3.0", "--set", "output.vtk=false", "--set", "output.frame_interval_s=0.5", "--set",
-         "grid.points_per_cell=" + std::to_string(n)},
+         "grid.points_per_cell=" + std::to_string(n), "--set", "grid.split_spacing_cells=" + std::to_string(split)},
         scratch.path());
     ASSERT_EQ(result.exit_status, 0) << result.err;
     const json m = json::parse(read_whole_file(out / "metrics.json"));
@@ -604,11 +606,18 @@ TEST(TallColumn, TheRunSaysWhenItsPointsLieInLines) {
     const std::string warning = "the points lie in lines with empty cells between them";
     const bool warned = result.out.find(warning) != std::string::npos;
     // With 2 x 2 the case has its lines (the study's run of it: 11.6 %), so the warning must come;
-    // with 3 x 3 it must not.
-    if (n == 2) ASSERT_GT(shortfall, 0.05) << "the case no longer shows points in lines: choose another";
-    EXPECT_EQ(warned, n == 2) << "points a cell " << n << ", shortfall " << shortfall << "\n" << result.out;
+    // with 3 x 3 it must not, nor with 2 x 2 where stretched points split. The deposit's area is
+    // then the points' volume (the closed form: what the points stand for is what lies there) to
+    // within 1 % of the initial area, as 3 x 3 gives.
+    const bool lines = n == 2 && split == 0.0;
+    if (lines) ASSERT_GT(shortfall, 0.05) << "the case no longer shows points in lines: choose another";
+    EXPECT_EQ(warned, lines) << name << ", shortfall " << shortfall << "\n" << result.out;
     EXPECT_EQ(read_whole_file(out / "run.log").find(warning) != std::string::npos, warned);
-    if (n == 3) EXPECT_LT(shortfall, 0.01) << result.out;
+    if (!lines) EXPECT_LT(shortfall, 0.01) << name << "\n" << result.out;
+    if (split > 0.0) {
+      EXPECT_GT(m["n_points_split"].get<long>(), 0) << "no point split: the case checks nothing";
+      EXPECT_EQ(m["n_points"].get<long>(), m["n_points_seeded"].get<long>() + m["n_points_split"].get<long>());
+    }
   }
 }
 

@@ -56,6 +56,7 @@ inline const std::vector<BadSite> bad_site_table = {
     {"grid_too_large", "grid_too_large/site.toml", 7, "grid.cell_size_m", "gives a grid of about 4.24e8 cells (about 8e6 along the base), more than the 4e6 runout takes (cell size 0.0125 m, the default)"},
     {"too_many_points", "too_many_points/site.toml", 11, "grid.cell_size_m", "gives about 1.44e6 material points in the column (about 200 cells across, 6 x 6 points a cell), more than the 1e6 runout takes"},
     {"weak_layer_without_strength", "weak_layer_without_strength/site.toml", 9, "base.layer_cohesion_kPa", "and base.friction_angle_deg are both 0: the weak layer would have no strength"},
+    {"split_below_seeding_spacing", "split_below_seeding_spacing/site.toml", 8, "grid.split_spacing_cells", "must be 0 (points never split) or at least 1 / points_per_cell = 0.5, the spacing at seeding (got 0.25)"},
     {"weak_layer_too_thin", "weak_layer_too_thin/site.toml", 9, "base.layer_thickness_m", "must be at least the height of the lowest points above the base, h / (2 points_per_cell) = 0.003125 m (got 0.001)"},
     {"denormal_aspect_ratio", "denormal_aspect_ratio/site.toml", 8, "step.aspect_ratio", "gives L_ini = height_m / aspect_ratio of more than 1e308 m, beyond the allowed width (0, 1000] m"},
 };

@@ -83,6 +83,9 @@ Checkpoint example_checkpoint(int n_points) {
     points.material.push_back(p % 3);
     points.zone.push_back(-p);
     points.id.push_back(7 * p + 3);
+    Mat2 edges;
+    edges << marker(12, p, 0), -marker(12, p, 1), marker(12, p, 2), marker(12, p, 3);  // columns differ
+    points.domain.push_back(edges);
   }
   core::WallState back;
   back.wall = {"back", 0, 0.0, +1, domain::WallKind::mirror, 0.0, 0.0, std::numeric_limits<double>::infinity()};
@@ -178,6 +181,11 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_EQ(s.points.material[p], t.points.material[p]);
     EXPECT_EQ(s.points.zone[p], t.points.zone[p]);
     EXPECT_EQ(s.points.id[p], t.points.id[p]);
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        EXPECT_TRUE(same_bits(s.points.domain[p](i, j), t.points.domain[p](i, j)));
+      }
+    }
   }
   ASSERT_EQ(s.walls.size(), t.walls.size());
   for (std::size_t w = 0; w < s.walls.size(); ++w) {

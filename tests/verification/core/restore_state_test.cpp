@@ -52,6 +52,46 @@ TEST(RestoreState, ResumedRunEqualsUninterruptedRunBitwise) {
   EXPECT_EQ(resumed.energies().residual, uninterrupted.energies().residual);
 }
 
+// The same with points splitting before and after the save: the saved state holds more points
+// than the scene seeds, their edges and ids, and the resumed run splits the same points at the
+// same steps. The block (c = 0, free on its right) yields in its gravity relaxation already, so
+// its points are stretched at release: a limit 1 % above the spacing at seeding (0.025 m) splits
+// most of them in the first two steps (180 splits) and a few more later (8 in the next 98).
+TEST(RestoreState, ResumedRunEqualsUninterruptedRunBitwiseWhenPointsSplit) {
+  domain::Scene scene = collapsing_block();
+  scene.grid.split_spacing = 1.01 * 0.025;
+  core::Simulation uninterrupted(scene);
+  uninterrupted.form_initial_state();
+  core::Simulation first_half(scene);
+  first_half.form_initial_state();
+  for (int k = 0; k < 2; ++k) {
+    uninterrupted.step();
+    first_half.step();
+  }
+  const long split_before_save = first_half.points_split();
+  ASSERT_GT(split_before_save, 0) << "no point split before the save: the test checks nothing";
+  core::Simulation resumed(scene);
+  resumed.restore(first_half.state());
+  EXPECT_EQ(resumed.points_split(), split_before_save);
+  for (int k = 0; k < 98; ++k) {
+    uninterrupted.step();
+    resumed.step();
+  }
+  ASSERT_GT(uninterrupted.points_split(), split_before_save) << "no point split after the save";
+  EXPECT_EQ(resumed.points_split(), uninterrupted.points_split());
+  const auto& a = uninterrupted.points();
+  const auto& b = resumed.points();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a.id[p], b.id[p]) << "point " << p;
+    EXPECT_EQ(a.x[p], b.x[p]) << "point " << p;
+    EXPECT_EQ(a.v[p], b.v[p]) << "point " << p;
+    EXPECT_EQ(a.domain[p], b.domain[p]) << "point " << p;
+    EXPECT_EQ(a.sigma[p].xx, b.sigma[p].xx) << "point " << p;
+  }
+  EXPECT_EQ(resumed.energies().residual, uninterrupted.energies().residual);
+}
+
 TEST(RestoreState, StateOfAnotherSceneIsRefused) {
   const domain::Scene scene = collapsing_block();
   core::Simulation simulation(scene);
