@@ -173,7 +173,9 @@ std::string summary_text(const metrics::Summary& s, double wall_time) {
   text << "volume change " << 100.0 * s.volume_relative_change << " %, mass change " << s.mass_relative_change << "\n";
   if (s.reached_domain_end()) text << "warning: " << domain_end_warning(s) << "\n";
   if (s.points_in_lines()) text << "warning: " << points_in_lines_warning(s) << "\n";
-  text << s.n_points << " points, " << s.n_cells << " cells, " << s.n_steps << " steps, " << std::setprecision(3)
+  text << s.n_points << " points";
+  if (s.n_points_split > 0) text << " (" << s.n_points - s.n_points_split << " seeded, " << s.n_points_split << " split)";
+  text << ", " << s.n_cells << " cells, " << s.n_steps << " steps, " << std::setprecision(3)
        << wall_time << " s wall time; stopped: " << s.stop_reason << "\n";
   return text.str();
 }

@@ -105,7 +105,7 @@ struct GridConfig {
   ShapeFunction shape = ShapeFunction::bspline2;
   int points_per_cell = 2;          // n, so n x n points a cell
   Seeding seeding = Seeding::gmsh;
-  double split_spacing_cells = 0.0; // a point splits where its neighbours lie further apart (cells); 0 = never
+  double split_spacing_cells = 1.0; // a point splits where its neighbours lie further apart (cells); 0 = never
 };
 
 struct SolverConfig {

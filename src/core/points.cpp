@@ -26,38 +26,13 @@ void Points::add(const Vec2& position, double area, double density, int material
 
 std::size_t Points::append_copy(std::size_t p) {
   const std::size_t copy = x.size();
-  id.push_back(static_cast<std::int32_t>(copy));
-  x.push_back(x[p]);
-  x_start.push_back(x_start[p]);
-  v.push_back(v[p]);
-  C.push_back(C[p]);
-  J.push_back(J[p]);
-  mass.push_back(mass[p]);
-  volume0.push_back(volume0[p]);
-  sigma.push_back(sigma[p]);
-  eps_p.push_back(eps_p[p]);
-  opening.push_back(opening[p]);
-  material.push_back(material[p]);
-  zone.push_back(zone[p]);
-  domain.push_back(domain[p]);
+  for_each_field(*this, [p](auto& field) { field.push_back(field[p]); });
+  id.back() = static_cast<std::int32_t>(copy);
   return copy;
 }
 
 void Points::reserve(std::size_t n) {
-  x.reserve(n);
-  x_start.reserve(n);
-  v.reserve(n);
-  C.reserve(n);
-  J.reserve(n);
-  mass.reserve(n);
-  volume0.reserve(n);
-  sigma.reserve(n);
-  eps_p.reserve(n);
-  opening.reserve(n);
-  material.reserve(n);
-  zone.reserve(n);
-  id.reserve(n);
-  domain.reserve(n);
+  for_each_field(*this, [n](auto& field) { field.reserve(n); });
 }
 
 namespace {
@@ -70,40 +45,23 @@ void permute_field(std::vector<T>& field, const std::vector<std::int32_t>& order
   field.swap(scratch);
 }
 
+// The scratch buffer of a field's element type.
+std::vector<Vec2>& scratch_for(const PermutationScratch& scratch, const std::vector<Vec2>&) { return scratch.vec2; }
+std::vector<Mat2>& scratch_for(const PermutationScratch& scratch, const std::vector<Mat2>&) { return scratch.mat2; }
+std::vector<Sym3>& scratch_for(const PermutationScratch& scratch, const std::vector<Sym3>&) { return scratch.sym3; }
+std::vector<double>& scratch_for(const PermutationScratch& scratch, const std::vector<double>&) { return scratch.real; }
+std::vector<std::int32_t>& scratch_for(const PermutationScratch& scratch, const std::vector<std::int32_t>&) {
+  return scratch.integer;
+}
+
 }  // namespace
 
 void permute(Points& points, const std::vector<std::int32_t>& order, const PermutationScratch& scratch) {
-  permute_field(points.x, order, scratch.vec2);
-  permute_field(points.x_start, order, scratch.vec2);
-  permute_field(points.v, order, scratch.vec2);
-  permute_field(points.C, order, scratch.mat2);
-  permute_field(points.J, order, scratch.real);
-  permute_field(points.mass, order, scratch.real);
-  permute_field(points.volume0, order, scratch.real);
-  permute_field(points.sigma, order, scratch.sym3);
-  permute_field(points.eps_p, order, scratch.real);
-  permute_field(points.opening, order, scratch.real);
-  permute_field(points.material, order, scratch.integer);
-  permute_field(points.zone, order, scratch.integer);
-  permute_field(points.id, order, scratch.integer);
-  permute_field(points.domain, order, scratch.mat2);
+  for_each_field(points, [&](auto& field) { permute_field(field, order, scratch_for(scratch, field)); });
 }
 
 void shrink_to_fit(Points& points) {
-  points.x.shrink_to_fit();
-  points.x_start.shrink_to_fit();
-  points.v.shrink_to_fit();
-  points.C.shrink_to_fit();
-  points.J.shrink_to_fit();
-  points.mass.shrink_to_fit();
-  points.volume0.shrink_to_fit();
-  points.sigma.shrink_to_fit();
-  points.eps_p.shrink_to_fit();
-  points.opening.shrink_to_fit();
-  points.material.shrink_to_fit();
-  points.zone.shrink_to_fit();
-  points.id.shrink_to_fit();
-  points.domain.shrink_to_fit();
+  for_each_field(points, [](auto& field) { field.shrink_to_fit(); });
 }
 
 }  // namespace runout::core

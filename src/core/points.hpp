@@ -36,6 +36,15 @@ struct Points {
   void reserve(std::size_t n);  // room for n points in every field (exactly: no growth by doubling)
 };
 
+// Calls f on every per-point field of `points` (Points or const Points), so that what is done to
+// them all (reserve, copy, reorder, shrink, check) misses none when a field is added.
+template <class AnyPoints, class F>
+void for_each_field(AnyPoints& points, F&& f) {
+  f(points.x), f(points.x_start), f(points.v), f(points.C), f(points.J), f(points.mass), f(points.volume0);
+  f(points.sigma), f(points.eps_p), f(points.opening), f(points.material), f(points.zone), f(points.id);
+  f(points.domain);
+}
+
 // Buffers of the points' size to reorder through without allocating (borrowed from the solver's
 // workspace; they are swapped with the fields, so their contents change).
 struct PermutationScratch {

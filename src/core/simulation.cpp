@@ -483,7 +483,8 @@ TransferResult Simulation::transfer_to_points(bool relaxing) {
   return transfer;
 }
 
-// After release only: the K0 state is not stretched, and a checkpoint's points are those after it.
+// After release only (check_and_commit): the relaxation to the initial state leaves the seeded
+// points whole.
 void Simulation::split_points() {
   const std::size_t n_split = split_stretched_points(points_, split_spacing_, boundaries_.walls());
   if (n_split == 0) return;
@@ -663,11 +664,8 @@ void Simulation::restore(const SimulationState& state) {
   }
   const auto& saved = state.points;
   const std::size_t n = saved.size();
-  const bool complete = saved.x_start.size() == n && saved.v.size() == n && saved.C.size() == n &&
-                        saved.J.size() == n && saved.mass.size() == n && saved.volume0.size() == n &&
-                        saved.sigma.size() == n && saved.eps_p.size() == n && saved.opening.size() == n &&
-                        saved.material.size() == n &&
-                        saved.zone.size() == n && saved.id.size() == n && saved.domain.size() == n;
+  bool complete = true;
+  for_each_field(saved, [&](const auto& field) { complete = complete && field.size() == n; });
   if (!complete) throw std::invalid_argument("the saved state's point fields differ in length");
   points_ = saved;
   n_split_ = static_cast<long>(n - n_seeded);

@@ -360,8 +360,8 @@ void RunOutputs::write_summary_figure(const core::Simulation& simulation, const 
     std::snprintf(line, sizeof line, "points in lines: deposit area %.3g %% short of the volume", 100.0 * summary.area_shortfall());
     figure.text_lines.emplace_back(line);
   }
-  std::snprintf(line, sizeof line, "%ld points, h = %.4g m, %ld steps", summary.n_points, scene.grid.cell_size,
-                summary.n_steps);
+  std::snprintf(line, sizeof line, "%ld points (%ld split), h = %.4g m, %ld steps", summary.n_points,
+                summary.n_points_split, scene.grid.cell_size, summary.n_steps);
   figure.text_lines.emplace_back(line);
   figure.text_lines.push_back("runout " + provenance_.version + " (" + provenance_.git_revision + "), config " +
                               provenance_.config_hash);

@@ -1,15 +1,16 @@
 // Google Benchmark kernels of the objective stress update's kinematics (docs/performance.md,
 // "Kernels"): the closed-form polar decomposition of a step's DF and the logarithm of its stretch,
-// over 20,000 increments of the size a flowing step has (entries of dt L up to 1e-4), the count of
+// and the update of a point's edges (DF R, reduced: core/splitting.hpp), over 20,000 increments of the size a flowing step has (entries of dt L up to 1e-4), the count of
 // the step kernels' problem, so that their times a point compare with stress_update's.
 //
-//   build/tests/runout_benchmarks --benchmark_filter='polar|logarithm'
+//   build/tests/runout_benchmarks --benchmark_filter='polar|logarithm|edges'
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <vector>
 
 #include "core/kinematics.hpp"
+#include "core/splitting.hpp"
 
 namespace runout {
 namespace {
@@ -53,7 +54,23 @@ void logarithm_of_the_stretch(benchmark::State& state) {
   set_rate(state);
 }
 
+// What each step adds to the commit of a point's state: its edges carried by DF and kept reduced.
+// The edges start sheared (gamma = 3.4) so that the reduction has work to do at every step.
+void edges_carried_and_reduced(benchmark::State& state) {
+  const std::vector<Mat2> increments = flowing_increments();
+  Mat2 sheared;
+  sheared << 0.00625, 3.4 * 0.00625, 0.0, 0.00625;
+  for (auto _ : state) {
+    for (std::size_t p = 0; p < n_increments; ++p) {
+      const Mat2 carried = core::reduced_lattice_basis(increments[p] * sheared);
+      benchmark::DoNotOptimize(carried);
+    }
+  }
+  set_rate(state);
+}
+
 BENCHMARK(polar_decomposition);
+BENCHMARK(edges_carried_and_reduced);
 BENCHMARK(logarithm_of_the_stretch);
 
 }  // namespace

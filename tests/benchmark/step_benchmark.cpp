@@ -31,6 +31,9 @@ config::SiteConfig peer_problem(config::ShapeFunction shape) {
   site.grid.points_per_cell = 2;
   site.grid.shape = shape;
   site.grid.seeding = config::Seeding::lattice;
+  // The peer's problem keeps its 20,000 points: no split (whose kernel kinematics_benchmark.cpp
+  // times), so that every repetition and the stored baseline time the same problem.
+  site.grid.split_spacing_cells = 0.0;
   config::MaterialConfig sand;
   sand.name = "sand";
   sand.density = 1600.0;

@@ -101,7 +101,7 @@ struct Extremes {
 void run_case(const StabilityCase& c, Extremes& worst) {
   const domain::Scene scene = scene_of(c);
   core::Simulation simulation(scene);
-  const std::size_t n_points = simulation.points().size();
+  const std::size_t n_points = simulation.points().size();  // as seeded; stretched points split since
   ASSERT_GT(n_points, 0u);
   simulation.form_initial_state();
 
@@ -139,7 +139,7 @@ void run_case(const StabilityCase& c, Extremes& worst) {
   try {
     while (simulation.time() < c.window) {
       double fastest = 0.0;
-      for (std::size_t p = 0; p < n_points; ++p) fastest = std::max(fastest, points.v[p].norm());
+      for (std::size_t p = 0; p < points.size(); ++p) fastest = std::max(fastest, points.v[p].norm());
       const double expected_dt = cfl * h / (p_wave_speed + fastest);
       const double dt = simulation.step();
       ++worst.steps;
@@ -147,8 +147,8 @@ void run_case(const StabilityCase& c, Extremes& worst) {
       ASSERT_NEAR(dt, expected_dt, 1e-12 * expected_dt) << "step " << worst.steps << " at t = " << simulation.time();
       if (worst.steps == 1) ASSERT_NEAR(dt, cfl * h / p_wave_speed, 1e-12 * dt) << "at release";
 
-      ASSERT_EQ(points.size(), n_points);
-      for (std::size_t p = 0; p < n_points; ++p) {
+      ASSERT_EQ(points.size(), n_points + simulation.points_split()) << "a point was lost";
+      for (std::size_t p = 0; p < points.size(); ++p) {
         const auto& s = points.sigma[p];
         ASSERT_TRUE(std::isfinite(points.x[p].x()) && std::isfinite(points.x[p].y()) &&
                     std::isfinite(points.v[p].x()) && std::isfinite(points.v[p].y()) && std::isfinite(s.xx) &&
@@ -176,13 +176,13 @@ void run_case(const StabilityCase& c, Extremes& worst) {
   const core::Energies at_end = simulation.energies();
   worst.gravity_work = at_end.gravity_work;
   const double residual_at_end = at_end.residual / std::max(largest_gravity_work, worst.floor);
-  ASSERT_EQ(simulation.points().size(), n_points);
+  ASSERT_EQ(simulation.points().size(), n_points + simulation.points_split());
 
   // The affine kinetic energy the points hold at the end, 1/2 m_p tr(C_p D_p C_p^T) with D_p = h^2/4 I
   // for quadratic B-splines (Jiang et al. 2015, eq. 23): the transfer account counts it as the
   // points' (docs/theory.md, "Energies"), Energies::kinetic does not, so the residual holds it.
   double affine_energy = 0.0;
-  for (std::size_t p = 0; p < n_points; ++p) {
+  for (std::size_t p = 0; p < points.size(); ++p) {
     affine_energy += 0.5 * points.mass[p] * 0.25 * h * h * points.C[p].squaredNorm();
   }
 

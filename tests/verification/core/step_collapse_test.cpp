@@ -82,7 +82,9 @@ class StepCollapseEarly : public ::testing::TestWithParam<double> {};
 // The cluster's elongation, not a plane: it turns flat as the foot spreads. The plane is found
 // when the column is released slowly (StepCollapseOnset below). Run with --gtest_also_run_disabled_tests.
 TEST_P(StepCollapseEarly, DISABLED_FailurePlaneIsRankine) {
-  const domain::Scene scene = domain::build_scene(testing::step_collapse_site(GetParam(), 0.1));
+  config::SiteConfig site = testing::step_collapse_site(GetParam(), 0.1);
+  site.grid.split_spacing_cells = 0.0;  // the points' ids index the state at release (no split half)
+  const domain::Scene scene = domain::build_scene(site);
   core::Simulation simulation(scene);
   const std::size_t n_points = simulation.points().size();
   simulation.form_initial_state();
@@ -177,7 +179,8 @@ TEST(StepCollapse, GridMassEqualsPointMassEveryStepAndNoPointIsLost) {
   while (simulation.time() < 0.3) {
     simulation.step();
     worst_mass_error = std::max(worst_mass_error, simulation.grid_mass_error());
-    ASSERT_EQ(simulation.points().size(), n_points);
+    // Stretched points split in two (grid.split_spacing_cells); none is ever taken away.
+    ASSERT_EQ(simulation.points().size(), n_points + simulation.points_split());
   }
   // Partition of unity: the nodal masses are the point masses redistributed, so they add up to
   // the same total up to the round-off of a sum of ~1e4 terms (1e-12 relative).

@@ -37,10 +37,12 @@ config::SiteConfig weak_layer_site(config::LayerKind kind) {
 }
 
 struct LayerCount {
-  std::set<std::int64_t> weak_ids;  // the points following the weakened law, by seeding number
-                                    // (the arrays are reordered)
+  std::set<std::int64_t> weak_ids;  // the points following the weakened law, by number (the arrays
+                                    // are reordered; a split point's second half has a new number)
+  double weak_mass = 0.0;           // ... their mass, kg/m (a split point's halves share its mass)
   int weak_above_top = 0;           // ... of them now above the band's top
   int own_below_top = 0;            // points below the top that keep their own law
+  int weak_from_above = 0;          // ... weak points that lay above the top at release
 };
 
 LayerCount count_layer(const core::Simulation& simulation) {
@@ -50,7 +52,11 @@ LayerCount count_layer(const core::Simulation& simulation) {
   for (std::size_t p = 0; p < points.size(); ++p) {
     const bool weak = simulation.active_material(p) != points.material[p];
     const bool below = points.x[p].y() < top;
-    if (weak) count.weak_ids.insert(points.id[p]);
+    if (weak) {
+      count.weak_ids.insert(points.id[p]);
+      count.weak_mass += points.mass[p];
+      count.weak_from_above += points.x_start[p].y() >= top;
+    }
     count.weak_above_top += weak && !below;
     count.own_below_top += !weak && below;
   }
@@ -72,9 +78,13 @@ TEST(WeakLayer, BandWeakensWhateverIsInItAndCarriedLayerKeepsItsMaterial) {
     const LayerCount later = count_layer(simulation);
     if (kind == config::LayerKind::band) {
       EXPECT_EQ(later.weak_above_top + later.own_below_top, 0);
-      EXPECT_GT(later.weak_ids.size(), 24u);  // the spreading flow has brought more points down to the base
+      EXPECT_GT(later.weak_from_above, 0);  // the spreading flow has brought more material down to the base
     } else {
-      EXPECT_EQ(later.weak_ids, at_release.weak_ids);
+      // The layer's material, whole, and nothing else: its points (or their halves where they
+      // split; halving a mass is exact, their sum is rounded in another order: 1e-14).
+      EXPECT_EQ(later.weak_from_above, 0);
+      EXPECT_NEAR(later.weak_mass, at_release.weak_mass, 1e-14 * at_release.weak_mass);
+      for (const auto id : at_release.weak_ids) EXPECT_EQ(later.weak_ids.count(id), 1u) << "point " << id;
       EXPECT_GT(later.own_below_top, 0);
     }
   }
