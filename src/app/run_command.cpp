@@ -193,7 +193,6 @@ long debug_interrupt_step() {
   return step;
 }
 
-
 // The checkpoint of the run in `folder`, checked against the site before anything there changes:
 // a missing, damaged or foreign checkpoint stops the command (status 2), never a fresh start.
 io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteConfig& site) {

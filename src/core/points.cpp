@@ -1,7 +1,5 @@
 #include "core/points.hpp"
 
-#include <cmath>
-
 #include "core/grid.hpp"
 
 namespace runout::core {
@@ -20,8 +18,7 @@ void Points::add(const Vec2& position, double area, double density, int material
   opening.push_back(0.0);
   material.push_back(material_id);
   zone.push_back(zone_id);
-  const double side = std::sqrt(area);
-  domain.push_back(side * Mat2::Identity());
+  domain.push_back(square_edges(area));
 }
 
 std::size_t Points::append_copy(std::size_t p) {

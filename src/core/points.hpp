@@ -1,11 +1,15 @@
 #pragma once
 // The material points (Lagrangian): typed fields in contiguous arrays (STYLE.md habit 2).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "material/tensor.hpp"
 
 namespace runout::core {
+
+// The edges (columns) of a point's share of material at seeding: a square of its area, m.
+inline Mat2 square_edges(double area) { return std::sqrt(area) * Mat2::Identity(); }
 
 struct Points {
   std::vector<Vec2> x;             // position, m

@@ -489,7 +489,7 @@ void Simulation::split_points() {
   const std::size_t n_split = split_stretched_points(points_, split_spacing_, boundaries_.walls());
   if (n_split == 0) return;
   n_split_ += static_cast<long>(n_split);
-  work_.resize(points_.size(), grid_.geometry);
+  work_.fit_points(points_.size());
 }
 
 void Simulation::check_and_commit(double dt, const StepSums& sums, const TransferResult& transfer) {

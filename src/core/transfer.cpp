@@ -81,6 +81,20 @@ void Workspace::resize(std::size_t n_points, const GridGeometry& grid) {
   bins.resize(n_points, grid);
 }
 
+void Workspace::fit_points(std::size_t n_points) {
+  velocity_gradient.resize(n_points);
+  v_next.resize(n_points);
+  C_next.resize(n_points);
+  sigma_next.resize(n_points);
+  eps_p_next.resize(n_points);
+  opening_next.resize(n_points);
+  const std::size_t n_blocks = (n_points + reduction_block - 1) / reduction_block + 1;
+  if (block_sum.size() < 3 * n_blocks) block_sum.resize(3 * n_blocks, 0.0);
+  if (block_seconds.size() < n_blocks) block_seconds.resize(n_blocks, 0.0);
+  bins.points.resize(n_points);
+  bins.strip_of.resize(n_points);
+}
+
 void Workspace::fit_cells() {
   const std::size_t n = bins.cells.size();
   if (cell_volume.size() >= n) return;

@@ -89,6 +89,9 @@ struct Workspace {
   std::vector<double> block_seconds;       // the stress update's time per block, s (shares the threads' work)
   PointBins bins;
   void resize(std::size_t n_points, const GridGeometry& grid);
+  // Room for n_points after points were added (split): the per-point arrays grow, keeping what
+  // they hold (scratch, rewritten before it is read; the blocks' times, which balance the threads).
+  void fit_points(std::size_t n_points);
   void fit_cells();                        // the F-bar arrays to bins.cells
 };
 

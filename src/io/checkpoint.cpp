@@ -3,7 +3,6 @@
 #include <hdf5.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <system_error>
 #include <utility>
@@ -569,7 +568,7 @@ core::Points read_points(const Reader& reader, hid_t file) {
   } else {
     points.domain.resize(points.x.size());
     for (std::size_t p = 0; p < points.x.size(); ++p) {
-      points.domain[p] = std::sqrt(points.volume0[p] * points.J[p]) * Mat2::Identity();
+      points.domain[p] = core::square_edges(points.volume(p));
     }
   }
   return points;
