@@ -720,6 +720,15 @@ MaterialConfig load_material(const fs::path& file, const std::vector<Entry>& ove
     throw missing(document, *schema::find_material_key("material.softening.plastic_strain"),
                   " when [material.softening] is present");
   }
+  material.inertial = document.has_table("material.inertial");
+  if (material.inertial && !mohr_coulomb) {
+    throw ConfigError(file, document.table_line("material.inertial"), "material.inertial",
+                      "a rate-dependent friction needs model = \"mohr_coulomb\" (a linear elastic material has none)");
+  }
+  if (material.inertial && !document.find("material.inertial.grain_diameter_mm")) {
+    throw missing(document, *schema::find_material_key("material.inertial.grain_diameter_mm"),
+                  " when [material.inertial] is present");
+  }
   // Residual values not given are the initial ones: that parameter does not soften. Without the
   // table nothing softens, and the residual values equal the initial ones.
   if (!material.softening || !document.find("material.softening.residual_friction_angle_deg")) {

@@ -14,6 +14,7 @@ namespace {
 
 const Unit dimensionless{};
 const Unit metre{"m", 1.0};
+const Unit millimetre{"mm", 1e-3};
 const Unit second{"s", 1.0};
 const Unit metre_per_s2{"m/s2", 1.0};
 const Unit degree{"deg", std::numbers::pi / 180.0};
@@ -414,6 +415,23 @@ std::vector<MaterialKey> make_material_keys() {
                                      "plastic_strain h0 / h, so that a band one cell wide dissipates the same work "
                                      "at every h (crack band). 0 = plastic_strain at every h, not regularised."),
                              0.0));
+  // [material.inertial]: present = the friction angle rises with the inertial number (mu(I)).
+  keys.push_back(with_presence(added_later(real<M>("material.inertial.grain_diameter_mm", millimetre, open_closed(0, 1e4),
+                                                   [](auto& m) -> auto& { return m.grain_diameter; },
+                                                   "Grain diameter d of the inertial number I = gamma_dot d / "
+                                                   "sqrt(p / rho) (rho the material's density)."),
+                                           0.0),
+                               Presence::optional, "required with [material.inertial]"));
+  keys.push_back(added_later(real<M>("material.inertial.friction_rise", dimensionless, closed(0, 10),
+                                     [](auto& m) -> auto& { return m.friction_rise; },
+                                     "mu_2 - mu_s: tan(phi) rises by this times I / (I0 + I) (initial and residual "
+                                     "phi alike). 0.26 for glass beads (Jop, Forterre and Pouliquen 2006)."),
+                             0.26));
+  keys.push_back(added_later(real<M>("material.inertial.reference_inertial_number", dimensionless, open_closed(0, 10),
+                                     [](auto& m) -> auto& { return m.reference_inertial_number; },
+                                     "I0, the inertial number at which half the rise is reached. 0.279 for glass "
+                                     "beads (Jop, Forterre and Pouliquen 2006)."),
+                             0.279));
   return keys;
 }
 

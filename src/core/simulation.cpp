@@ -250,8 +250,9 @@ Simulation::StepSums Simulation::update_stress(double dt) {
     } else {
       const ObjectiveIncrement increment = objective_increment(dF);
       const MaterialState rotated{rotate(points_.sigma[p], increment.rotation), points_.eps_p[p]};
-      const auto& model = scene_.materials[active_material(p)].model;
-      const OpeningUpdate opened = update_with_opening(model, rotated, points_.opening[p], increment.d_eps);
+      const domain::Material& material = scene_.materials[active_material(p)];
+      const OpeningUpdate opened = update_with_opening(material.model, material.density, rotated, points_.opening[p],
+                                                       increment.d_eps, dt);
       const MaterialState& updated = opened.state;
       work_.sigma_next[p] = updated.sigma;
       work_.eps_p_next[p] = updated.eps_p;

@@ -169,6 +169,15 @@ Scene build_step_collapse(const config::SiteConfig& site) {
     } else {
       physics.left_out.emplace_back("strain softening", "the material has no [material.softening]");
     }
+    if (rate_dependent(*mc)) {
+      std::ostringstream inertial;
+      inertial << std::setprecision(4) << "rate-dependent friction mu(I): tan(phi) + " << mc->inertial.friction_rise
+               << " I / (" << mc->inertial.reference_inertial_number << " + I), I = gamma_dot d / sqrt(p / rho), d = "
+               << mc->inertial.grain_diameter * 1e3 << " mm";
+      physics.active.push_back(inertial.str());
+    } else {
+      physics.left_out.emplace_back("rate-dependent friction", "the material has no [material.inertial]");
+    }
   } else {
     physics.active.push_back("linear elasticity of '" + material.name + "'");
   }
@@ -226,6 +235,7 @@ Material make_validated_material(const config::MaterialConfig& file, double cell
     mc = with_softening(mc, file.residual_cohesion, file.residual_friction_angle, file.residual_dilatancy_angle,
                         strain);
   }
+  if (file.inertial) mc = with_inertial_friction(mc, {file.grain_diameter, file.friction_rise, file.reference_inertial_number});
   material.model = mc;
   // Jaky's at-rest coefficient unless the file gives one.
   material.k0 = file.k0 > 0.0 ? file.k0 : 1.0 - std::sin(file.friction_angle);

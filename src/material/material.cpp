@@ -68,6 +68,15 @@ OpeningUpdate update_with_opening(const ConstitutiveModel& model, const Material
   return {updated, opening - closed + opened};
 }
 
+OpeningUpdate update_with_opening(const ConstitutiveModel& model, double density, const MaterialState& state,
+                                  double opening, const Sym3& d_eps, double dt) {
+  const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&model);
+  if (mohr_coulomb == nullptr || !rate_dependent(*mohr_coulomb)) return update_with_opening(model, state, opening, d_eps);
+  const double fraction = inertial_fraction(mohr_coulomb->inertial, equivalent_shear_rate(d_eps, dt),
+                                            -state.sigma.trace() / 3.0, density);
+  return update_with_opening(ConstitutiveModel{at_inertial_fraction(*mohr_coulomb, fraction)}, state, opening, d_eps);
+}
+
 double bulk_modulus(const ConstitutiveModel& model) {
   return bulk_modulus(youngs_modulus_of(model), poisson_ratio_of(model));
 }

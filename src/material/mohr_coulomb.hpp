@@ -21,6 +21,16 @@
 
 namespace runout {
 
+// Rate dependence of the friction angle: the mu(I) rheology of dense granular flow (Jop, Forterre and
+// Pouliquen 2006, Nature 441, 727) read as the Mohr-Coulomb angle. At a step's inertial number
+// I = gamma_dot d / sqrt(p / rho), tan(phi(I)) = tan(phi) + friction_rise I / (I0 + I), for the initial
+// and the residual angle alike (docs/theory.md, "Rate-dependent friction"). grain_diameter = 0: none.
+struct InertialFriction {
+  double grain_diameter = 0.0;               // d, m
+  double friction_rise = 0.0;                // mu_2 - mu_s, -
+  double reference_inertial_number = 0.279;  // I0, -
+};
+
 struct MohrCoulomb {
   double youngs_modulus;            // E, Pa
   double poisson_ratio;             // nu, -
@@ -32,6 +42,7 @@ struct MohrCoulomb {
   double residual_dilatancy_angle;  // psi after softening, rad
   double softening_plastic_strain;  // eps_p at which the residual values are reached; <= 0: none
   double tension_cutoff;            // t, Pa, largest principal stress allowed (>= 0); capped at c cot(phi)
+  InertialFriction inertial;        // rate dependence of phi; none unless grain_diameter > 0
 };
 
 // A material without softening (the residual values equal the initial ones). Validated.
@@ -41,6 +52,9 @@ MohrCoulomb make_mohr_coulomb(double youngs_modulus, double poisson_ratio, doubl
 // The same material softening linearly to the residual values at softening_plastic_strain. Validated.
 MohrCoulomb with_softening(MohrCoulomb model, double residual_cohesion, double residual_friction_angle,
                            double residual_dilatancy_angle, double softening_plastic_strain);
+
+// The same material with the friction of the mu(I) rheology. Validated.
+MohrCoulomb with_inertial_friction(MohrCoulomb model, const InertialFriction& inertial);
 
 // Throws std::invalid_argument naming the parameter unless E > 0, -1 < nu < 0.5, c >= 0,
 // 0 <= phi < pi/2, 0 <= psi <= phi, (1 + 2 nu) sin(psi) < 1 - 2 nu, c > 0 or phi > 0 (initial and
@@ -62,6 +76,22 @@ struct StrengthAt {
   double dilatancy_angle;  // rad
 };
 StrengthAt strength_at(const MohrCoulomb& model, double eps_p);
+
+// Whether phi depends on the rate of shear (a grain diameter is given).
+inline bool rate_dependent(const MohrCoulomb& model) { return model.inertial.grain_diameter > 0.0; }
+
+// The equivalent shear rate of a step, gamma_dot = sqrt(2 e : e) / dt, with e the deviator of the
+// (three-dimensional, plane-strain) strain increment d_eps; 1/s. Simple shear at rate gamma_dot gives
+// gamma_dot.
+double equivalent_shear_rate(const Sym3& d_eps, double dt);
+
+// I / (I0 + I) at I = shear_rate d / sqrt(p / density), p = -trace(sigma) / 3 the mean effective
+// pressure, Pa: 0 at rest, 1 where p <= 0 (I infinite: no confinement, the largest friction).
+double inertial_fraction(const InertialFriction& inertial, double shear_rate, double pressure, double density);
+
+// The material as a step sees it at the fraction I / (I0 + I): its initial and residual tan(phi)
+// raised by friction_rise times that fraction, the rest unchanged.
+MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction);
 
 // t actually applied at eps_p: min(tension_cutoff, c cot(phi)), or tension_cutoff when phi = 0.
 double effective_tension_cutoff(const MohrCoulomb& model, double eps_p);

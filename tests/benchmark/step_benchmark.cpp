@@ -21,7 +21,7 @@
 namespace runout {
 namespace {
 
-config::SiteConfig peer_problem(config::ShapeFunction shape) {
+config::SiteConfig peer_problem(config::ShapeFunction shape, bool rate_dependent) {
   config::SiteConfig site;
   site.name = "benchmark";
   site.step.height = 0.4;
@@ -42,15 +42,18 @@ config::SiteConfig peer_problem(config::ShapeFunction shape) {
   sand.cohesion = 1.0;
   sand.friction_angle = 30.0 * M_PI / 180.0;
   sand.tension_cutoff = 1.0;
+  // Rate-dependent friction (mu(I)) for stress_update_rate_dependent alone: 1 mm glass beads.
+  sand.inertial = rate_dependent;
+  sand.grain_diameter = rate_dependent ? 1e-3 : 0.0;
   site.materials = {sand};
   return site;
 }
 
 // One simulation per (shape, threads), released and moving.
-std::unique_ptr<core::Simulation> moving_simulation(const benchmark::State& state) {
+std::unique_ptr<core::Simulation> moving_simulation(const benchmark::State& state, bool rate_dependent = false) {
   const auto shape = state.range(0) == 0 ? config::ShapeFunction::linear : config::ShapeFunction::bspline2;
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  auto simulation = std::make_unique<core::Simulation>(domain::build_scene(peer_problem(shape)));
+  auto simulation = std::make_unique<core::Simulation>(domain::build_scene(peer_problem(shape, rate_dependent)));
   simulation->form_initial_state();
   for (int k = 0; k < 200; ++k) simulation->step();
   return simulation;
@@ -100,8 +103,8 @@ void grid_to_points(benchmark::State& state) {
   set_counters(state, *simulation);
 }
 
-void stress_update(benchmark::State& state) {
-  auto simulation = moving_simulation(state);
+void time_stress_update(benchmark::State& state, bool rate_dependent) {
+  auto simulation = moving_simulation(state, rate_dependent);
   const double dt = simulation->time_step_estimate();
   simulation->bin_points(1);
   simulation->transfer_to_grid();
@@ -110,6 +113,11 @@ void stress_update(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(simulation->update_stress(dt));
   set_counters(state, *simulation);
 }
+
+void stress_update(benchmark::State& state) { time_stress_update(state, false); }
+
+// The same with the friction of [material.inertial] (1 mm beads): what an angle per point costs.
+void stress_update_rate_dependent(benchmark::State& state) { time_stress_update(state, true); }
 
 void shapes_and_threads(benchmark::internal::Benchmark* benchmark) {
   benchmark->ArgNames({"bspline2", "threads"});
@@ -124,6 +132,7 @@ BENCHMARK(points_to_grid)->Apply(shapes_and_threads);
 BENCHMARK(grid_update)->Apply(shapes_and_threads);
 BENCHMARK(grid_to_points)->Apply(shapes_and_threads);
 BENCHMARK(stress_update)->Apply(shapes_and_threads);
+BENCHMARK(stress_update_rate_dependent)->Apply(shapes_and_threads);
 
 }  // namespace
 }  // namespace runout

@@ -375,7 +375,9 @@ def convergence(study, out, checks):
     """Error against run time: the cell-size series, observed order, extrapolated values."""
     series = {}
     out.append("\n### Convergence in the cell size (error against run time)\n")
-    for group, title in [("convergence", "Coulomb base"), ("convergence_phi_b10", "Coulomb base, phi_b = 10 deg"),
+    for group, title in [("convergence", "Coulomb base"),
+                         ("convergence_inertial", "Coulomb base, rate-dependent friction mu(I), 1 mm grains (not frozen)"),
+                         ("convergence_phi_b10", "Coulomb base, phi_b = 10 deg"),
                          ("convergence_phi_b20", "Coulomb base, phi_b = 20 deg"),
                          ("convergence_phi_b25", "Coulomb base, phi_b = 25 deg"),
                          ("convergence_phi_b40", "Coulomb base, phi_b = 40 deg"),

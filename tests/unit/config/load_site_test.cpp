@@ -398,6 +398,21 @@ TEST(ConfigHash, KeyAddedLaterIsLeftOutAtItsEarlierBehaviour) {
   const SiteConfig held = load_site(minimal_site, {"base.model=weak_layer", "base.no_slip_limit=none"});
   EXPECT_EQ(canonical_dump(held).find("base.no_slip_limit"), std::string::npos);
   EXPECT_NE(held.config_hash, weak.config_hash);
+  // [material.inertial] likewise: without the table (a rate-independent friction, the material
+  // before the keys) none of its keys is hashed; with it, the diameter is, and the rise and I0
+  // where they differ from their defaults (the values they had when the keys came).
+  EXPECT_EQ(canonical_dump(site).find("material.inertial"), std::string::npos);
+  const SiteConfig beads = load_site(minimal_site, {"material.inertial.grain_diameter_mm=1"});
+  const std::string dump = canonical_dump(beads);
+  EXPECT_NE(dump.find("materials[0].material.inertial.grain_diameter_mm = 0.001\n"), std::string::npos) << dump;
+  EXPECT_NE(canonical_dump(load_site(minimal_site, {"material.inertial.grain_diameter_mm=1",
+                                                    "material.inertial.reference_inertial_number=0.3"}))
+                .find("materials[0].material.inertial.reference_inertial_number = 0.3\n"),
+            std::string::npos);
+  EXPECT_NE(beads.config_hash, site.config_hash);
+  EXPECT_NE(load_site(minimal_site, {"material.inertial.grain_diameter_mm=1", "material.inertial.friction_rise=0.3"})
+                .config_hash,
+            beads.config_hash);
 }
 
 // ---- ConfigError ----

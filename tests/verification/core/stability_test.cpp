@@ -45,6 +45,7 @@ struct StabilityCase {
   int end_wall_cells = 0;               // > 0: the end wall this many cells beyond the column
   int top_cells = 0;                    // > 0: the grid's top this many cells above the column
   double window = 0.3;                  // s of simulated time after release
+  double grain_diameter = 0.0;          // m; > 0: the friction of [material.inertial] (mu(I), glass beads)
 };
 
 std::ostream& operator<<(std::ostream& out, const StabilityCase& c) { return out << c.name; }
@@ -65,6 +66,8 @@ config::SiteConfig site_of(const StabilityCase& c) {
   material.cohesion = c.cohesion;
   material.friction_angle = 30.0 * M_PI / 180.0;
   material.tension_cutoff = 0.0;        // as materials/granular_phi30.toml
+  material.inertial = c.grain_diameter > 0.0;
+  material.grain_diameter = c.grain_diameter;
   site.materials = {material};
   return site;
 }
@@ -291,7 +294,11 @@ INSTANTIATE_TEST_SUITE_P(
                       with("end_wall_1_cell", [](StabilityCase& c) { c.end_wall_cells = 1; }),
                       with("top_1_cell", [](StabilityCase& c) { c.top_cells = 1; }),
                       with("base_h32", [](StabilityCase& c) { c.cell_size = height / 32.0; }),
-                      with("base_h8", [](StabilityCase& c) { c.cell_size = height / 8.0; })),
+                      with("base_h8", [](StabilityCase& c) { c.cell_size = height / 8.0; }),
+                      // The rate-dependent friction at its largest viscosity here, 10 mm grains:
+                      // friction_rise d sqrt(rho p) / I0 <= 29 Pa s (docs/theory.md), whose explicit
+                      // bound rho h^2 / (4 eta) = 8.5e-3 s is 100 times the CFL step.
+                      with("mu_I_10mm_grains", [](StabilityCase& c) { c.grain_diameter = 0.01; })),
     [](const ::testing::TestParamInfo<StabilityCase>& info) { return info.param.name; });
 
 }  // namespace
