@@ -500,10 +500,14 @@ double inertial_fraction(const InertialFriction& inertial, double shear_rate, do
 }
 
 MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction) {
+  if (fraction == 0.0) return model;  // at rest: the material's own angles (and their remembered sines)
   const double rise = model.inertial.friction_rise * fraction;
   MohrCoulomb at_rate = model;
   at_rate.friction_angle = std::atan(std::tan(model.friction_angle) + rise);
-  at_rate.residual_friction_angle = std::atan(std::tan(model.residual_friction_angle) + rise);
+  // Without softening the residual angle is the initial one: the same value, computed once.
+  at_rate.residual_friction_angle = model.residual_friction_angle == model.friction_angle
+                                        ? at_rate.friction_angle
+                                        : std::atan(std::tan(model.residual_friction_angle) + rise);
   return at_rate;
 }
 
