@@ -377,6 +377,7 @@ def convergence(study, out, checks):
     out.append("\n### Convergence in the cell size (error against run time)\n")
     for group, title in [("convergence", "Coulomb base"),
                          ("convergence_inertial", "Coulomb base, rate-dependent friction mu(I), 1 mm grains (not frozen)"),
+                         ("convergence_inertial_10mm", "Coulomb base, mu(I), 10 mm grains (not frozen; a test of the mechanism)"),
                          ("convergence_phi_b10", "Coulomb base, phi_b = 10 deg"),
                          ("convergence_phi_b20", "Coulomb base, phi_b = 20 deg"),
                          ("convergence_phi_b25", "Coulomb base, phi_b = 25 deg"),
