@@ -720,12 +720,12 @@ MaterialConfig load_material(const fs::path& file, const std::vector<Entry>& ove
     throw missing(document, *schema::find_material_key("material.softening.plastic_strain"),
                   " when [material.softening] is present");
   }
-  material.inertial = document.has_table("material.inertial");
-  if (material.inertial && !mohr_coulomb) {
+  const bool inertial = document.has_table("material.inertial");
+  if (inertial && !mohr_coulomb) {
     throw ConfigError(file, document.table_line("material.inertial"), "material.inertial",
                       "a rate-dependent friction needs model = \"mohr_coulomb\" (a linear elastic material has none)");
   }
-  if (material.inertial && !document.find("material.inertial.grain_diameter_mm")) {
+  if (inertial && !document.find("material.inertial.grain_diameter_mm")) {
     throw missing(document, *schema::find_material_key("material.inertial.grain_diameter_mm"),
                   " when [material.inertial] is present");
   }

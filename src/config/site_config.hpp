@@ -54,8 +54,7 @@ struct MaterialConfig {
   // Cell size at which softening_plastic_strain holds, m; at cell size h the run uses
   // softening_plastic_strain x this / h (crack band). 0 = the same strain at every h.
   double softening_reference_cell_size = 0.0;
-  bool inertial = false;            // [material.inertial] present: phi rises with the inertial number
-  double grain_diameter = 0.0;      // m; 0 without [material.inertial]
+  double grain_diameter = 0.0;      // m; > 0 exactly when [material.inertial] is present (phi rises with I)
   double friction_rise = 0.26;      // mu_2 - mu_s
   double reference_inertial_number = 0.279;  // I0
   double k0 = 0.0;                  // at-rest earth pressure coefficient; 0 = 1 - sin(phi)

@@ -486,19 +486,6 @@ MohrCoulomb with_inertial_friction(MohrCoulomb model, const InertialFriction& in
   return model;
 }
 
-double equivalent_shear_rate(const Sym3& d_eps, double dt) {
-  const double mean = d_eps.trace() / 3.0;
-  const Sym3 deviator{d_eps.xx - mean, d_eps.zz - mean, d_eps.xz, d_eps.yy - mean};
-  return std::sqrt(2.0 * contract(deviator, deviator)) / dt;
-}
-
-double inertial_fraction(const InertialFriction& inertial, double shear_rate, double pressure, double density) {
-  // I / (I0 + I) = gamma_dot d sqrt(rho) / (I0 sqrt(p) + gamma_dot d sqrt(rho)): finite at p = 0.
-  const double driving = shear_rate * inertial.grain_diameter * std::sqrt(density);
-  const double confining = inertial.reference_inertial_number * std::sqrt(std::max(pressure, 0.0));
-  return driving > 0.0 ? driving / (confining + driving) : 0.0;
-}
-
 MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction) {
   if (fraction == 0.0) return model;  // at rest: the material's own angles (and their remembered sines)
   const double rise = model.inertial.friction_rise * fraction;
@@ -548,13 +535,7 @@ void validate(const MohrCoulomb& model) {
           "tension cut-off must be finite and >= 0 Pa", model.tension_cutoff);
   require(std::isfinite(model.softening_plastic_strain), "softening plastic strain must be finite",
           model.softening_plastic_strain);
-  const InertialFriction& inertial = model.inertial;
-  require(inertial.grain_diameter >= 0.0 && std::isfinite(inertial.grain_diameter),
-          "grain diameter must be finite and >= 0 m", inertial.grain_diameter);
-  require(inertial.friction_rise >= 0.0 && std::isfinite(inertial.friction_rise),
-          "friction rise mu_2 - mu_s must be finite and >= 0", inertial.friction_rise);
-  require(inertial.reference_inertial_number > 0.0 && std::isfinite(inertial.reference_inertial_number),
-          "reference inertial number I0 must be finite and > 0", inertial.reference_inertial_number);
+  validate(model.inertial);
 }
 
 double scaled_softening_strain(double reference_strain, double reference_cell_size, double cell_size) {

@@ -12,6 +12,7 @@
 // Boxes 8.4-8.5) extended with the cut-off plane and its corners; the regions it decides between
 // are tabulated in docs/theory.md. The apex is always reached through the cut-off planes, so the
 // return never divides by sin(psi) and psi = 0 (isochoric flow) is the ordinary case.
+#include "material/inertial_friction.hpp"
 #include "material/material_state.hpp"
 #include "material/tensor.hpp"
 
@@ -20,16 +21,6 @@
 #include <cstdint>
 
 namespace runout {
-
-// Rate dependence of the friction angle: the mu(I) rheology of dense granular flow (Jop, Forterre and
-// Pouliquen 2006, Nature 441, 727) read as the Mohr-Coulomb angle. At a step's inertial number
-// I = gamma_dot d / sqrt(p / rho), tan(phi(I)) = tan(phi) + friction_rise I / (I0 + I), for the initial
-// and the residual angle alike (docs/theory.md, "Rate-dependent friction"). grain_diameter = 0: none.
-struct InertialFriction {
-  double grain_diameter = 0.0;               // d, m
-  double friction_rise = 0.0;                // mu_2 - mu_s, -
-  double reference_inertial_number = 0.279;  // I0, -
-};
 
 struct MohrCoulomb {
   double youngs_modulus;            // E, Pa
@@ -79,15 +70,6 @@ StrengthAt strength_at(const MohrCoulomb& model, double eps_p);
 
 // Whether phi depends on the rate of shear (a grain diameter is given).
 inline bool rate_dependent(const MohrCoulomb& model) { return model.inertial.grain_diameter > 0.0; }
-
-// The equivalent shear rate of a step, gamma_dot = sqrt(2 e : e) / dt, with e the deviator of the
-// (three-dimensional, plane-strain) strain increment d_eps; 1/s. Simple shear at rate gamma_dot gives
-// gamma_dot.
-double equivalent_shear_rate(const Sym3& d_eps, double dt);
-
-// I / (I0 + I) at I = shear_rate d / sqrt(p / density), p = -trace(sigma) / 3 the mean effective
-// pressure, Pa: 0 at rest, 1 where p <= 0 (I infinite: no confinement, the largest friction).
-double inertial_fraction(const InertialFriction& inertial, double shear_rate, double pressure, double density);
 
 // The material as a step sees it at the fraction I / (I0 + I): its initial and residual tan(phi)
 // raised by friction_rise times that fraction, the rest unchanged.

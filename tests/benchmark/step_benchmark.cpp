@@ -43,7 +43,6 @@ config::SiteConfig peer_problem(config::ShapeFunction shape, bool rate_dependent
   sand.friction_angle = 30.0 * M_PI / 180.0;
   sand.tension_cutoff = 1.0;
   // Rate-dependent friction (mu(I)) for stress_update_rate_dependent alone: 1 mm glass beads.
-  sand.inertial = rate_dependent;
   sand.grain_diameter = rate_dependent ? 1e-3 : 0.0;
   site.materials = {sand};
   return site;

@@ -66,7 +66,6 @@ config::SiteConfig site_of(const StabilityCase& c) {
   material.cohesion = c.cohesion;
   material.friction_angle = 30.0 * M_PI / 180.0;
   material.tension_cutoff = 0.0;        // as materials/granular_phi30.toml
-  material.inertial = c.grain_diameter > 0.0;
   material.grain_diameter = c.grain_diameter;
   site.materials = {material};
   return site;
