@@ -151,7 +151,7 @@ std::string points_in_lines_warning(const metrics::Summary& s) {
   text << std::setprecision(3) << "the deposit's area is " << 100.0 * s.area_shortfall()
        << " % of the initial area short of the points' volume: the points lie in lines with empty cells "
           "between them, where the flow stretched the material several-fold, and H_fin and delta_L depend on "
-          "the points a cell (docs/validation.md, \"Points in lines\"); run again with more "
+          "the points a cell (docs/validation_history.md, \"Points in lines\"); run again with more "
           "(grid.points_per_cell) and compare";
   return text.str();
 }

@@ -284,7 +284,7 @@ std::vector<SiteKey> make_site_keys() {
                             "OpenMP threads for the explicit step; 0 = all cores (or OMP_NUM_THREADS). Results do not depend on it."));
   keys.push_back(real<S>("solver.stiffness_scale", dimensionless, closed(1e-6, 1),
                          [](auto& s) -> auto& { return s.solver.stiffness_scale; },
-                         "Multiplies every material's elastic moduli (E, hence K and G): below 1 the time step grows as 1/sqrt(scale) at the cost of larger elastic strains (docs/validation.md measures the error)."));
+                         "Multiplies every material's elastic moduli (E, hence K and G): below 1 the time step grows as 1/sqrt(scale) at the cost of larger elastic strains (docs/robustness.md measures the error)."));
   keys.push_back(real<S>("solver.debug_time_step_s", second, closed(0, 1e3),
                          [](auto& s) -> auto& { return s.solver.debug_time_step; },
                          "For debugging only: a forced time step after release instead of the automatic CFL step (0 = automatic; the relaxation before release keeps its CFL step). Beyond the CFL limit the run becomes unstable, and the guards stop it."));

@@ -355,7 +355,7 @@ void Simulation::commit_new_state(double dt) {
   // dF loses J in a point sheared for long. Its entries grow while its determinant stays near 1:
   // in the fixed weak layer's a = 10 run at 3.125 mm a point of the sheet on the base (plastic
   // strain 1660) had entries of 4e8, so det F, a difference of two products of 1.6e13, had no
-  // digit left, fell to 0 and stopped the run (docs/validation.md, "The logarithmic strain
+  // digit left, fell to 0 and stopped the run (docs/validation_history.md, "The logarithmic strain
   // increment"). J times det dF each step keeps J to a few ulps a step.
   const auto n = static_cast<std::int64_t>(points_.size());
 #pragma omp parallel for schedule(static) if (worth_parallel(points_.size()))

@@ -8,7 +8,7 @@
 // the lattice of points around it; after a reduction of that basis (Lagrange-Gauss) the longer
 // edge is the spacing of the points along the direction the material stretched. Simple shear
 // lengthens the edges without opening gaps (the reduction takes that out), a stretch does: the
-// tall column's deposit, whose points end up in lines several cells apart (docs/validation.md,
+// tall column's deposit, whose points end up in lines several cells apart (docs/validation_history.md,
 // "Points in lines"). Where that spacing exceeds a limit, the point becomes two, each of half its
 // mass and volume, a quarter of the edge either side of it, with its velocity and stress: mass,
 // momentum, kinetic energy and the first moment of mass are kept exactly.

@@ -52,7 +52,7 @@ struct Summary {
   // points tile the deposit its surface encloses their volume and a little more (0.4-2.2 % more
   // in the validation study's Table-1 rows with 3 x 3 points up to a = 5); where a flow stretched
   // the material several-fold the points lie in lines with empty cells between them and the
-  // surface encloses less (docs/validation.md, "Points in lines": 6 % less at a = 4, 26 % less at
+  // surface encloses less (docs/validation_history.md, "Points in lines": 6 % less at a = 4, 26 % less at
   // a = 20 with 2 x 2 points).
   double area_shortfall() const { return volume_relative_change - deposit_area_relative_change; }
   static constexpr double points_in_lines_shortfall = 0.05;

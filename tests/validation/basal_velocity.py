@@ -11,7 +11,7 @@ with mass). The grid velocity is the nodal value, momentum over mass, the quanti
 friction acts on (docs/theory.md, "Walls and base"); between nodes it is interpolated linearly, so
 at a coarse size the heights below one cell are an interpolation, not a node's value. Read beside
 the runout, it tells whether refining the grid changes how the flow meets the base
-(docs/validation.md, "How the flow meets the base"). Needs Debian's python3-vtk9.
+(docs/validation_history.md, "How the flow meets the base"). Needs Debian's python3-vtk9.
 """
 import os
 import sys

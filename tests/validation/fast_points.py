@@ -11,7 +11,7 @@ from metrics.json), their height above the base and x, where they started (the f
 point id), how many are opened (separated: field `opening` > 0), and the fastest one's speed. For
 the fastest point it prints the horizontal grid velocity of the nodes at z = 0, h and 2 h above
 the base in the column nearest it, from the grid frame of the same time (a `runout run` writes
-both every output.frame_interval_s). Used in docs/validation.md, "A sheet ahead of the front".
+both every output.frame_interval_s). Used in docs/validation_history.md, "A sheet ahead of the front".
 Needs Debian's python3-vtk9.
 """
 import math

@@ -9,7 +9,7 @@ for q = 0.5, 0.9, 0.95, 0.99 and 0.999 the x that has the share q of the materia
 L_ini. q = 0.5 is the median of the mass (near the back wall), 0.99 the 99 %-mass front of
 timeseries.csv at the end. Points are counted, not weighed: a step collapse seeds one material on
 equal squares (docs/sites.md, grid.seeding), so its points have equal masses. The quantiles tell
-the bulk's spread from the thin tip's, which dL (a thickness threshold) mixes (docs/validation.md,
+the bulk's spread from the thin tip's, which dL (a thickness threshold) mixes (docs/validation_history.md,
 "The bulk and the tip"). Needs Debian's python3-vtk9.
 """
 import glob

@@ -22,7 +22,7 @@ packed into lines.
 
 With --plot it draws each case's last frame in the window 0 <= z <= Z1, X0 <= x <= X1 (m), the
 points coloured by their number (so a line of points of one colour was one column at seeding),
-over the grid's cells, into OUT.png (cases side by side). Used in docs/validation.md, "Points in
+over the grid's cells, into OUT.png (cases side by side). Used in docs/validation_history.md, "Points in
 lines". Needs Debian's python3-vtk9 (and python3-matplotlib for --plot).
 """
 import os

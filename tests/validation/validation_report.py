@@ -3,9 +3,12 @@
 
     runout study sites/step_collapse/validation.toml -o out/validation
     /usr/bin/python3 tests/validation/validation_report.py out/validation [FIGURES]
+    /usr/bin/python3 tests/validation/validation_report.py OUT [OUT2 ...] [--figures FIGURES]
 
 Reads OUT/cases.csv and the cases' timeseries.csv and profiles.csv (nothing else), and
-C2009 Table 1 from tests/data/reference/step_collapse_phi30_rigid.csv. Writes OUT/report/:
+C2009 Table 1 from tests/data/reference/step_collapse_phi30_rigid.csv. Given several study
+folders (groups run into different folders, or rerun into a new one), a case is taken from the
+last folder that holds it finished. Writes OUT/report/ (the first folder's):
 validation_table.csv (every Table-1 row beside C2009 and the laws), validation.md (all tables
 and the checks of docs/validation.md with their tolerances), and the figures (PNG) into FIGURES
 (default OUT/report; docs/images/validation for the committed report) when matplotlib is there
@@ -135,9 +138,15 @@ def dl_text(row, digits=3):
 
 
 class Study:
-    def __init__(self, folder):
-        self.folder = folder
-        self.cases = {row["case"]: row for row in read_csv(os.path.join(folder, "cases.csv"))}
+    def __init__(self, folders):
+        """The cases of one or more study folders; a case finished in a later folder replaces the
+        same case of an earlier one, and an unfinished one never replaces a finished one."""
+        self.cases, self.folder_of = {}, {}
+        for folder in folders:
+            for row in read_csv(os.path.join(folder, "cases.csv")):
+                name, earlier = row["case"], self.cases.get(row["case"])
+                if earlier is None or row["status"] == "finished" or earlier["status"] != "finished":
+                    self.cases[name], self.folder_of[name] = row, folder
         self.t_fin_recomputed = []  # (case, t_fin in cases.csv, t_fin from the timeseries)
         for name, row in self.cases.items():
             ts = self.series(name, "timeseries.csv") if row["status"] == "finished" else None
@@ -157,7 +166,7 @@ class Study:
         return row if row is not None and row["status"] == "finished" else None
 
     def series(self, case, name):
-        path = os.path.join(self.folder, "cases", case, name)
+        path = os.path.join(self.folder_of.get(case, ""), "cases", case, name)
         return read_csv(path) if os.path.exists(path) else None
 
     def with_series(self, case, name):
@@ -577,14 +586,26 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
 
 
 def main():
-    if len(sys.argv) not in (2, 3):
+    args, figures_folder = sys.argv[1:], None
+    if "--figures" in args:
+        at = args.index("--figures")
+        if at + 1 >= len(args):
+            print("error: --figures needs a folder", file=sys.stderr)
+            return 2
+        figures_folder = args[at + 1]
+        del args[at:at + 2]
+    is_study = lambda path: os.path.exists(os.path.join(path, "cases.csv"))
+    if figures_folder is None and len(args) == 2 and not is_study(args[1]):
+        figures_folder = args.pop()  # the older form: STUDY FIGURES
+    if not args or any(a.startswith("-") for a in args):
         print(__doc__, file=sys.stderr)
         return 2
-    folder = sys.argv[1]
-    if not os.path.exists(os.path.join(folder, "cases.csv")):
-        print(f"error: {folder}/cases.csv does not exist: run `runout study sites/step_collapse/validation.toml -o {folder}` first", file=sys.stderr)
-        return 2
-    study = Study(folder)
+    for folder in args:
+        if not is_study(folder):
+            print(f"error: {folder}/cases.csv does not exist: run `runout study sites/step_collapse/validation.toml -o {folder}` first", file=sys.stderr)
+            return 2
+    folder = args[0]
+    study = Study(args)
     reference = read_csv(REFERENCE)
     report = os.path.join(folder, "report")
     os.makedirs(report, exist_ok=True)
@@ -595,7 +616,7 @@ def main():
     series = convergence(study, out, checks)
     curves, option_reference = options(study, out, series)
     written = figures(study, reference, table_rows, fits, series, curves, option_reference,
-                      sys.argv[2] if len(sys.argv) == 3 else report)
+                      figures_folder or report)
     summary = ["## Checks (issue 6)", "", "| part | check | measured | tolerance | passes |", "|---|---|---|---|---|"]
     for part, what, measured, tolerance, ok in checks:
         summary.append(f"| {part} | {what} | {measured} | {tolerance} | {'-' if ok is None else ('yes' if ok else '**no**')} |")

@@ -581,7 +581,7 @@ TEST(ShortDomain, TheRunSaysTheEndHeldTheFlow) {
 
 // A tall column (a = 10, H_ini = 1 m) at a coarse 25 mm. Its upper material is shortened several
 // times along its vertical lines and stretched across them; with 2 x 2 points a cell the points
-// then lie in lines with empty cells between them (docs/validation.md, "Points in lines": the
+// then lie in lines with empty cells between them (docs/validation_history.md, "Points in lines": the
 // same case in the study's convergence group leaves the deposit's area 11.6 % below its initial
 // area while the volume grows 0.3 %). A run says so exactly when the area falls short of the
 // volume by more than 5 % of the initial area, in its summary and run.log. With 3 x 3 points the

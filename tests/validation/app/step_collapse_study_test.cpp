@@ -5,7 +5,7 @@
 // - the study's own tolerance on the runout, 25 % (issue 6: no row beyond 25 % of C2009), on the
 //   converged runout, for which the finest size run stands in, and
 // - the signed discretisation error of this coarse size, measured by the study's convergence groups
-//   (docs/validation.md, "Convergence"): r = delta_L(25 mm) / delta_L(finest).
+//   (docs/validation.md, "Convergence in the cell size"): r = delta_L(25 mm) / delta_L(finest).
 // If the converged runout lies within 25 % of C2009's, the coarse one lies within
 // [0.75 r, 1.25 r] x C2009's. A run at 25 mm outside it means the physics or numerics changed (or
 // r did: measure it again with the convergence groups), not the resolution. Mass is exact by
@@ -13,25 +13,34 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "unit/app/runout_process.hpp"
+
+#ifndef RUNOUT_SOURCE_DIR
+#error "RUNOUT_SOURCE_DIR must be defined by the build"
+#endif
 
 namespace runout::app {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::read_whole_file;
+using testing::run_program;
 using testing::run_runout;
 using testing::ScratchFolder;
 using testing::test_data;
+using testing::write_whole_file;
 
 struct ReferenceRow {
   double aspect_ratio = 0.0;
+  double H_ini = 0.0;    // m
   double delta_L = 0.0;  // m
 };
 
@@ -46,7 +55,7 @@ std::map<std::string, ReferenceRow> c2009_rows() {
     std::vector<std::string> fields;
     std::stringstream parts(line);
     for (std::string field; std::getline(parts, field, ',');) fields.push_back(field);
-    rows[fields[0]] = {std::stod(fields[1]), std::stod(fields[9])};
+    rows[fields[0]] = {std::stod(fields[1]), std::stod(fields[2]), std::stod(fields[9])};
   }
   return rows;
 }
@@ -65,7 +74,7 @@ TEST(ValidationSubset, CoarseRunoutLiesWithinC2009ScaledByTheMeasuredCoarseGridR
   const auto reference = c2009_rows();
   const double study_tolerance = 0.25;
   // The coarse size's ratio to the finest, measured by the study's convergence groups
-  // (docs/validation.md, "Splitting stretched points": rerun 2026-12-21 with stretched points
+  // (docs/validation.md, "Convergence in the cell size": rerun 2026-12-21 with stretched points
   // splitting, the default since): a = 3.2, h = 26.8 mm (L_ini / 7): delta_L = 0.7001 m against
   // 0.9535 m at the finest size, 3.125 mm: r = 0.734; a = 10, h = 25 mm: 0.9508 m against 1.1846 m:
   // r = 0.803. Neither sequence is in the asymptotic range (the finest pairs 9.4 and 9.2 % apart),
@@ -87,6 +96,88 @@ TEST(ValidationSubset, CoarseRunoutLiesWithinC2009ScaledByTheMeasuredCoarseGridR
     EXPECT_EQ(metrics.at("stop_reason").get<std::string>(), "all material stopped") << "row " << expected.row;
     EXPECT_LT(std::abs(metrics.at("mass_relative_change").get<double>()), 1e-12);
   }
+}
+
+// The report script (tests/validation/validation_report.py) over several study folders, as
+// docs/validation.md regenerates its tables from groups run into different folders: a case is taken
+// from the last folder that holds it finished, and a case that did not finish there never replaces
+// one that did. Three hand-made folders hold rows 12 and 23 of the Coulomb group with runouts chosen
+// apart (0.90, 0.80 m; a failed run), so the folder each value came from is unambiguous. The
+// expected table values are the definitions of docs/validation.md applied by hand: dL / L_ini with
+// L_ini = H_ini / a from C2009's row, and (ours - C2009) / C2009. The report prints them with 17
+// digits; 1e-12 is round-off.
+std::map<std::string, std::map<std::string, std::string>> read_table(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream names(line);
+  for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+  std::map<std::string, std::map<std::string, std::string>> rows;  // by "model/row"
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream parts(line);
+    std::string field;
+    for (std::size_t i = 0; i < header.size() && std::getline(parts, field, ','); ++i) row[header[i]] = field;
+    rows[row["base_model"] + "/" + row["row"]] = row;
+  }
+  return rows;
+}
+
+void write_study(const fs::path& folder, const std::vector<std::string>& rows) {
+  fs::create_directories(folder);
+  std::string text =
+      "case,group,label,status,delta_L_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,volume_relative_change,cell_size_m,"
+      "n_points,cpu_time_s,reached_domain_end\n";
+  for (const std::string& row : rows) text += row + "\n";
+  write_whole_file(folder / "cases.csv", text);
+}
+
+TEST(ValidationReport, TakesEachCaseFromTheLastFolderThatFinishedIt) {
+  const fs::path python = "/usr/bin/python3";  // Debian's, which .ci/setup gives NumPy and Matplotlib
+  if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
+  const fs::path script = fs::path(RUNOUT_SOURCE_DIR) / "tests" / "validation" / "validation_report.py";
+  ScratchFolder scratch("validation_report");
+  const std::string row12 = "table1_coulomb_row12,table1_coulomb,row12,";
+  const std::string row23 = "table1_coulomb_row23,table1_coulomb,row23,";
+  write_study(scratch / "a", {row12 + "finished,0.90,0.25,0.8,0.1875,0.247,0.001,0.0125,5770,30,false",
+                              row23 + "pending,,,,,,,,,,"});
+  write_study(scratch / "b", {row12 + "finished,0.80,0.25,0.8,0.1875,0.247,0.001,0.0125,5770,30,false",
+                              row23 + "finished,2.00,0.2,1.0,0.1,0.319,0.002,0.0125,7876,60,false"});
+  write_study(scratch / "c", {row12 + "failed,,,,,,,,,,"});
+
+  // A folder that is not a study is refused before anything is written.
+  const auto refused = run_program(python, {script.string(), (scratch / "a").string(), (scratch / "typo").string(),
+                                            (scratch / "b").string()}, scratch.path());
+  EXPECT_EQ(refused.exit_status, 2) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("typo/cases.csv does not exist"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(scratch / "a" / "report"));
+
+  const auto reference = c2009_rows();
+  const auto expect_runout = [&](const std::map<std::string, std::string>& row, const std::string& number,
+                                 double delta_L) {
+    const ReferenceRow& c2009 = reference.at(number);
+    const double L_ini = c2009.H_ini / c2009.aspect_ratio;
+    EXPECT_NEAR(std::stod(row.at("delta_L_over_L")), delta_L / L_ini, 1e-12) << "row " << number;
+    EXPECT_NEAR(std::stod(row.at("delta_L_diff")), (delta_L - c2009.delta_L) / c2009.delta_L, 1e-12) << "row " << number;
+  };
+  const auto report = [&](const std::vector<std::string>& folders) {
+    std::vector<std::string> arguments{script.string()};
+    for (const std::string& folder : folders) arguments.push_back((scratch / folder).string());
+    const auto result = run_program(python, arguments, scratch.path());
+    EXPECT_EQ(result.exit_status, 0) << result.out << result.err;
+    return read_table(scratch / folders.front() / "report" / "validation_table.csv");
+  };
+
+  const auto abc = report({"a", "b", "c"});  // b's row 12 replaces a's; c's failed run replaces nothing
+  ASSERT_EQ(abc.count("coulomb/12"), 1u);
+  ASSERT_EQ(abc.count("coulomb/23"), 1u);
+  expect_runout(abc.at("coulomb/12"), "12", 0.80);
+  expect_runout(abc.at("coulomb/23"), "23", 2.00);
+  const auto ba = report({"b", "a"});  // a's finished row 12 comes last now; a's pending row 23 does not count
+  expect_runout(ba.at("coulomb/12"), "12", 0.90);
+  expect_runout(ba.at("coulomb/23"), "23", 2.00);
+  EXPECT_EQ(report({"a"}).count("coulomb/23"), 0u);  // alone, a has no finished row 23
 }
 
 }  // namespace

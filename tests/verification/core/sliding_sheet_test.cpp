@@ -15,7 +15,7 @@
 // (base.no_slip_limit = "none"), and every sheet failed this, the ones thinner than two cells even at 25 %: such a sheet lies within
 // that row's support, the base took most of its momentum in the first steps and APIC kept the rest
 // as a linear shear from the base to the node above, which the points follow at a fraction of the
-// node's speed (docs/validation.md, "A sheet ahead of the front"). Measured then (h = 12.5 mm),
+// node's speed (docs/validation_history.md, "A sheet ahead of the front"). Measured then (h = 12.5 mm),
 // u at 0.05 s and |du/dt| against Davis's strength: T = h/2: 0.18 m/s, 0.380 m/s2 against 1.802
 // (-78.9 %); T = h: 0.40 m/s, 0.802 against 1.753 (-54.2 %); T = 2h: 0.57 m/s, 1.331 against
 // 1.728 (-23.0 %); T = 4h: 0.60 m/s, 2.048 against 1.715 (+19.4 %). With the layer's strength
