@@ -8,7 +8,7 @@
 Reads OUT/cases.csv and the cases' timeseries.csv and profiles.csv (nothing else), and
 C2009 Table 1 from tests/data/reference/step_collapse_phi30_rigid.csv. Given several study
 folders (groups run into different folders, or rerun into a new one), a case is taken from the
-last folder that holds it finished. Writes OUT/report/ (the first folder's):
+last folder that holds it finished. Writes OUT/report/ (the last folder's, the newest runs):
 validation_table.csv (every Table-1 row beside C2009 and the laws), validation.md (all tables
 and the checks of docs/validation.md with their tolerances), and the figures (PNG) into FIGURES
 (default OUT/report; docs/images/validation for the committed report) when matplotlib is there
@@ -604,7 +604,7 @@ def main():
         if not is_study(folder):
             print(f"error: {folder}/cases.csv does not exist: run `runout study sites/step_collapse/validation.toml -o {folder}` first", file=sys.stderr)
             return 2
-    folder = args[0]
+    folder = args[-1]
     study = Study(args)
     reference = read_csv(REFERENCE)
     report = os.path.join(folder, "report")

@@ -151,7 +151,7 @@ TEST(ValidationReport, TakesEachCaseFromTheLastFolderThatFinishedIt) {
                                             (scratch / "b").string()}, scratch.path());
   EXPECT_EQ(refused.exit_status, 2) << refused.out << refused.err;
   EXPECT_NE(refused.err.find("typo/cases.csv does not exist"), std::string::npos) << refused.err;
-  EXPECT_FALSE(fs::exists(scratch / "a" / "report"));
+  for (const char* folder : {"a", "b"}) EXPECT_FALSE(fs::exists(scratch / folder / "report")) << folder;
 
   const auto reference = c2009_rows();
   const auto expect_runout = [&](const std::map<std::string, std::string>& row, const std::string& number,
@@ -166,7 +166,7 @@ TEST(ValidationReport, TakesEachCaseFromTheLastFolderThatFinishedIt) {
     for (const std::string& folder : folders) arguments.push_back((scratch / folder).string());
     const auto result = run_program(python, arguments, scratch.path());
     EXPECT_EQ(result.exit_status, 0) << result.out << result.err;
-    return read_table(scratch / folders.front() / "report" / "validation_table.csv");
+    return read_table(scratch / folders.back() / "report" / "validation_table.csv");  // the newest folder's
   };
 
   const auto abc = report({"a", "b", "c"});  // b's row 12 replaces a's; c's failed run replaces nothing
