@@ -235,9 +235,8 @@ Material make_validated_material(const config::MaterialConfig& file, double cell
     mc = with_softening(mc, file.residual_cohesion, file.residual_friction_angle, file.residual_dilatancy_angle,
                         strain);
   }
-  if (file.grain_diameter > 0.0) {
-    mc = with_inertial_friction(mc, {file.grain_diameter, file.friction_rise, file.reference_inertial_number});
-  }
+  // A grain diameter of 0 (no [material.inertial]) leaves the model rate independent (rate_dependent).
+  mc = with_inertial_friction(mc, {file.grain_diameter, file.friction_rise, file.reference_inertial_number});
   material.model = mc;
   // Jaky's at-rest coefficient unless the file gives one.
   material.k0 = file.k0 > 0.0 ? file.k0 : 1.0 - std::sin(file.friction_angle);

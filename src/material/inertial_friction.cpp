@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
+
+#include "material/parameter_check.hpp"
 
 namespace runout {
 
@@ -21,15 +21,13 @@ double inertial_fraction(const InertialFriction& inertial, double shear_rate, do
 }
 
 void validate(const InertialFriction& inertial) {
-  const auto require = [](bool condition, const char* what, double value) {
-    if (!condition) throw std::invalid_argument(std::string("Mohr-Coulomb: ") + what + ", got " + std::to_string(value));
-  };
-  require(inertial.grain_diameter >= 0.0 && std::isfinite(inertial.grain_diameter),
-          "grain diameter must be finite and >= 0 m", inertial.grain_diameter);
-  require(inertial.friction_rise >= 0.0 && std::isfinite(inertial.friction_rise),
-          "friction rise mu_2 - mu_s must be finite and >= 0", inertial.friction_rise);
-  require(inertial.reference_inertial_number > 0.0 && std::isfinite(inertial.reference_inertial_number),
-          "reference inertial number I0 must be finite and > 0", inertial.reference_inertial_number);
+  constexpr const char* model = "Mohr-Coulomb";  // the model that carries these parameters
+  require_parameter(inertial.grain_diameter >= 0.0 && std::isfinite(inertial.grain_diameter), model,
+                    "grain diameter must be finite and >= 0 m", inertial.grain_diameter);
+  require_parameter(inertial.friction_rise >= 0.0 && std::isfinite(inertial.friction_rise), model,
+                    "friction rise mu_2 - mu_s must be finite and >= 0", inertial.friction_rise);
+  require_parameter(inertial.reference_inertial_number > 0.0 && std::isfinite(inertial.reference_inertial_number),
+                    model, "reference inertial number I0 must be finite and > 0", inertial.reference_inertial_number);
 }
 
 }  // namespace runout

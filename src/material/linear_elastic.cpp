@@ -1,19 +1,14 @@
 #include "material/linear_elastic.hpp"
 
-#include <stdexcept>
-#include <string>
+#include "material/parameter_check.hpp"
 
 namespace runout {
 
 void validate(const LinearElastic& model) {
-  if (!(model.youngs_modulus > 0.0)) {
-    throw std::invalid_argument("linear elastic: Young's modulus must be > 0 Pa, got " +
-                                std::to_string(model.youngs_modulus));
-  }
-  if (!(model.poisson_ratio > -1.0 && model.poisson_ratio < 0.5)) {
-    throw std::invalid_argument("linear elastic: Poisson's ratio must lie in (-1, 0.5), got " +
-                                std::to_string(model.poisson_ratio));
-  }
+  require_parameter(model.youngs_modulus > 0.0, "linear elastic", "Young's modulus must be > 0 Pa",
+                    model.youngs_modulus);
+  require_parameter(model.poisson_ratio > -1.0 && model.poisson_ratio < 0.5, "linear elastic",
+                    "Poisson's ratio must lie in (-1, 0.5)", model.poisson_ratio);
 }
 
 double bulk_modulus(double youngs_modulus, double poisson_ratio) {

@@ -2,6 +2,7 @@
 
 #include "material/dual.hpp"
 #include "material/linear_elastic.hpp"
+#include "material/parameter_check.hpp"
 #include "material/principal.hpp"
 
 #include <algorithm>
@@ -501,9 +502,7 @@ MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction) {
 namespace {
 
 void require(bool condition, const char* what, double value) {
-  if (!condition) {
-    throw std::invalid_argument(std::string("Mohr-Coulomb: ") + what + ", got " + std::to_string(value));
-  }
+  require_parameter(condition, "Mohr-Coulomb", what, value);
 }
 
 void validate_strength(double cohesion, double friction_angle, double dilatancy_angle, double poisson_ratio,

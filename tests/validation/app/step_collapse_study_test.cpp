@@ -44,6 +44,14 @@ struct ReferenceRow {
   double delta_L = 0.0;  // m
 };
 
+// The comma-separated fields of one line of a CSV file without quoted fields.
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream parts(line);
+  for (std::string field; std::getline(parts, field, ',');) fields.push_back(field);
+  return fields;
+}
+
 // C2009 Table 1 as copied into the repository, by row number.
 std::map<std::string, ReferenceRow> c2009_rows() {
   std::ifstream in(test_data("reference/step_collapse_phi30_rigid.csv"));
@@ -52,9 +60,7 @@ std::map<std::string, ReferenceRow> c2009_rows() {
   std::getline(in, line);  // header: row,aspect_ratio,H_ini_m,L_ini_m,phi_internal_deg,phi_basal_or_layer_deg,
                            // erodible_layer_thickness_m,H_fin_m,L_fin_m,delta_L_m,...
   while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::stringstream parts(line);
-    for (std::string field; std::getline(parts, field, ',');) fields.push_back(field);
+    const auto fields = csv_fields(line);
     rows[fields[0]] = {std::stod(fields[1]), std::stod(fields[2]), std::stod(fields[9])};
   }
   return rows;
@@ -110,15 +116,12 @@ std::map<std::string, std::map<std::string, std::string>> read_table(const fs::p
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream names(line);
-  for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+  const auto header = csv_fields(line);
   std::map<std::string, std::map<std::string, std::string>> rows;  // by "model/row"
   while (std::getline(in, line)) {
+    const auto fields = csv_fields(line);
     std::map<std::string, std::string> row;
-    std::stringstream parts(line);
-    std::string field;
-    for (std::size_t i = 0; i < header.size() && std::getline(parts, field, ','); ++i) row[header[i]] = field;
+    for (std::size_t i = 0; i < header.size() && i < fields.size(); ++i) row[header[i]] = fields[i];
     rows[row["base_model"] + "/" + row["row"]] = row;
   }
   return rows;
