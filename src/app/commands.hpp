@@ -30,6 +30,7 @@ struct StudyOptions {
   std::string study;                    // the study file
   std::string output;                   // OUT (default out/<study name>)
   std::vector<std::string> groups;      // only these groups (default: all)
+  std::vector<std::string> cases;       // only these cases, by id (default: every case of those groups)
   std::vector<std::string> overrides;   // applied to every case, after the case's own
   bool list = false;                    // print the plan (cases, ranks, costs, state), run nothing
   std::string command_line;

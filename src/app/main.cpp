@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
       ->check(named);
   study_command->add_option("-o,--output", study.output, "Output folder (default: out/<study name>)")->check(named);
   study_command->add_option("--group", study.groups, "Run only this group (repeatable)")->take_all();
+  study_command->add_option("--case", study.cases, "Run only this case, by its id as --list prints it (repeatable)")
+      ->take_all();
   study_command->add_option("--set", study.overrides, "Override a site key in every case: KEY=VALUE")->take_all();
   study_command->add_flag("--list", study.list, "Print the cases, their ranks, costs and state; run nothing");
 

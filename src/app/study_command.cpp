@@ -29,6 +29,7 @@
 #include "app/revision.hpp"
 #include "app/errors.hpp"
 #include "config/site_config.hpp"
+#include "config/site_schema.hpp"
 #include "config/study_file.hpp"
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
@@ -158,14 +159,50 @@ void record_costs(const fs::path& case_folder, double wall_seconds, double cpu, 
   io::write_text_atomically(case_folder / "study_case.json", json.dump(2) + "\n");
 }
 
-// Every case of the study validated and costed before anything is written (a bad case stops
-// the study, status 2, with the case named, and OUT untouched); those of --group selected. The
-// tables list them all, so that a study run group by group ends with one table.
+bool contains(const std::vector<std::string>& words, const std::string& word) {
+  return std::find(words.begin(), words.end(), word) != words.end();
+}
+
+// What --group and --case name must exist, and a case named must lie in a group named: checked
+// before any case is loaded, so that a typo is reported at once, with the closest case's id.
+void check_selection(const config::StudyConfig& study, const StudyOptions& options) {
+  const std::string file = study.file.string();
+  std::vector<std::string> groups, ids;
+  for (const auto& c : study.cases) {
+    if (!contains(groups, c.group)) groups.push_back(c.group);
+    ids.push_back(c.id);
+  }
+  for (const auto& group : options.groups) {
+    if (contains(groups, group)) continue;
+    std::string names;
+    for (const auto& name : groups) names += (names.empty() ? " " : ", ") + name;
+    throw InputError("study " + file + " has no group '" + group + "'; its groups:" + names);
+  }
+  for (const auto& id : options.cases) {
+    const auto known = std::find_if(study.cases.begin(), study.cases.end(),
+                                    [&](const config::StudyCase& c) { return c.id == id; });
+    if (known == study.cases.end()) {
+      const auto matches = config::schema::closest_matches(id, ids, 1);
+      throw InputError("study " + file + " has no case '" + id + "'" +
+                       (matches.empty() ? "" : "; did you mean '" + matches[0] + "'?") + " (`runout study " + file +
+                       " --list` prints every case)");
+    }
+    if (!options.groups.empty() && !contains(options.groups, known->group)) {
+      throw InputError("study " + file + ": case '" + id + "' is in group '" + known->group +
+                       "', which --group leaves out: give its group too, or no --group");
+    }
+  }
+}
+
+// Every case of the study validated and costed before anything is written (a bad case stops the
+// study, status 2, with the case named, and OUT untouched); those of --group and --case selected.
+// The tables list them all, so that a study run group by group ends with one table.
 std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptions& options) {
+  check_selection(study, options);
   std::vector<PlannedCase> planned;
   for (const auto& study_case : study.cases) {
-    const bool selected = options.groups.empty() ||
-                          std::find(options.groups.begin(), options.groups.end(), study_case.group) != options.groups.end();
+    const bool selected = (options.groups.empty() || contains(options.groups, study_case.group)) &&
+                          (options.cases.empty() || contains(options.cases, study_case.id));
     PlannedCase entry{study_case, study_case.overrides, "", 0.0, -1, selected};
     entry.overrides.insert(entry.overrides.end(), options.overrides.begin(), options.overrides.end());
     try {
@@ -179,18 +216,6 @@ std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptio
       throw InputError("study " + study.file.string() + ", case " + study_case.id + ": " + error.what());
     }
     planned.push_back(std::move(entry));
-  }
-  for (const auto& group : options.groups) {
-    const bool known = std::any_of(study.cases.begin(), study.cases.end(),
-                                   [&](const config::StudyCase& c) { return c.group == group; });
-    if (!known) {
-      std::string names;
-      for (const auto& c : study.cases) {
-        if (names.find(" " + c.group + ",") == std::string::npos) names += " " + c.group + ",";
-      }
-      names.pop_back();
-      throw InputError("study " + study.file.string() + " has no group '" + group + "'; its groups:" + names);
-    }
   }
   return planned;
 }

@@ -6,8 +6,10 @@
 //   another runout ran;
 // - a study interrupted in a case (SIGINT) exits 130, and the same command resumes that case from
 //   its checkpoint and ends with the uninterrupted study's numbers;
-// - a bad study file, a case whose overrides the site rejects, or an unknown --group: status 2,
-//   a message naming the file and line or the case, and nothing written.
+// - --case runs only the cases named;
+// - a bad study file, a case whose overrides the site rejects, an unknown --group or --case, or a
+//   --case outside the --group given: status 2, a message naming the file and line or the case,
+//   and nothing written.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -186,6 +188,34 @@ TEST(Study, TwoMpiRanksShareTheCasesAndGiveTheNumbersOfOne) {
   EXPECT_EQ(ranks, (std::set<int>{0, 1}));
 }
 
+// --case runs only the cases named (here one of each group), each with the numbers it has when the
+// whole study runs; cases.csv still lists every case, the others "not run".
+TEST(Study, CaseOptionRunsOnlyTheCasesNamed) {
+  ScratchFolder scratch("study_case");
+  write_whole_file(scratch / "tiny.toml", study_text());
+  const auto whole = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "whole").string()},
+                                scratch.path());
+  ASSERT_EQ(whole.exit_status, 0) << whole.err;
+  const auto some = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "some").string(), "--case",
+                                "size_2", "--case", "friction_phi40"},
+                               scratch.path());
+  ASSERT_EQ(some.exit_status, 0) << some.err;
+  for (const char* id : {"friction_phi25", "size_1"}) EXPECT_FALSE(fs::exists(scratch / "some" / "cases" / id)) << id;
+  for (const char* id : {"friction_phi40", "size_2"}) {
+    EXPECT_EQ(numbers_of(scratch / "whole" / "cases" / id), numbers_of(scratch / "some" / "cases" / id)) << id;
+  }
+  const auto lines = csv_lines(scratch / "some" / "cases.csv");
+  ASSERT_EQ(lines.size(), 5u);
+  for (const auto& line : lines) {
+    if (line.rfind("friction_phi25,", 0) == 0 || line.rfind("size_1,", 0) == 0) {
+      EXPECT_NE(line.find(",not run,"), std::string::npos) << line;
+    }
+    if (line.rfind("friction_phi40,", 0) == 0 || line.rfind("size_2,", 0) == 0) {
+      EXPECT_NE(line.find(",finished,"), std::string::npos) << line;
+    }
+  }
+}
+
 struct BadStudy {
   std::string name;
   std::string text;           // the study file
@@ -208,6 +238,11 @@ TEST(Study, BadStudiesAreRefusedWithStatusTwoAndNothingWritten) {
       {"folder name", "[study]\nname = \"../up\"\n" + site + group, {}, "bad.toml:2: key 'study.name'"},
       {"syntax", "[study\nname = \"s\"\n", {}, "bad.toml:1"},
       {"unknown group", "[study]\nname = \"s\"\n" + site + group, {"--group", "h"}, "has no group 'h'; its groups: g"},
+      {"unknown case", "[study]\nname = \"s\"\n" + site + group, {"--case", "g_2"},
+       "has no case 'g_2'; did you mean 'g_1'? (`runout study "},
+      {"case outside --group", "[study]\nname = \"s\"\n" + site + group + "[[group]]\nname = \"h\"\n[group.zip]\n"
+       "\"grid.cell_size_m\" = [0.1]\n", {"--group", "h", "--case", "g_1"},
+       "case 'g_1' is in group 'g', which --group leaves out"},
       // The later would win silently: the cross's 0.05 over the set's 0.025.
       {"key in set and cross", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\nset = [\" grid.cell_size_m = 0.025\"]\n" +
        "[group.cross]\n\"grid.cell_size_m\" = [0.05]\n", {},
