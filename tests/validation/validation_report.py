@@ -437,13 +437,26 @@ def convergence(study, out, checks):
     return series
 
 
+def energy_shares(study, case):
+    """Where gravity's work went by the end of a case (its timeseries.csv), in per cent of it: the
+    material's plastic dissipation, the base's friction and the transfers' loss; "-" without one."""
+    ts = study.series(case, "timeseries.csv")
+    if not ts:
+        return "-"
+    last = ts[-1]
+    gravity = number(last["gravity_work_J_m"])
+    return ", ".join(pct(number(last[key]) / gravity) for key in
+                     ("plastic_dissipation_J_m", "contact_dissipation_J_m", "transfer_dissipation_J_m"))
+
+
 def options(study, out, series):
     """The core's options at a = 3.2, each against the default's extrapolated runout."""
     base = series.get(("convergence", "a3.2"))
     reference = base[3] if base else float("nan")
     out.append(f"\n### Options of the core at a = 3.2 (error against the default's extrapolated dL = {fmt(reference, 4)} m)\n")
-    out.append("| option | h (m) | dL (m) | error | H_fin (m) | volume change | CPU time (s) |")
-    out.append("|---|---|---|---|---|---|---|")
+    out.append("| option | h (m) | dL (m) | error | H_fin (m) | volume change | gravity's work: to the material, the base, "
+               "the transfers | CPU time (s) |")
+    out.append("|---|---|---|---|---|---|---|---|")
     curves = {}
     for label in series_labels(study, "options"):
         rows = convergence_series(study, "options", label)
@@ -451,7 +464,8 @@ def options(study, out, series):
         for r in rows:
             f = number(r["delta_L_m"])
             out.append(f"| {label} | {fmt(number(r['cell_size_m']), 4)} | {fmt(f, 4)} | {pct(rel(f, reference))} | "
-                       f"{fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | {fmt(number(r['cpu_time_s']))} |")
+                       f"{fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | "
+                       f"{energy_shares(study, r['case'])} | {fmt(number(r['cpu_time_s']))} |")
     out.append("\n### Young's modulus at a = 3.2 (group `youngs_modulus`)\n")
     out.append("| E (MPa) | dL (m) | against E = 10 MPa | H_fin (m) | t_fin (s) | steps | CPU time (s) |")
     out.append("|---|---|---|---|---|---|---|")

@@ -183,5 +183,37 @@ TEST(ValidationReport, TakesEachCaseFromTheLastFolderThatFinishedIt) {
   EXPECT_EQ(report({"a"}).count("coulomb/23"), 0u);  // alone, a has no finished row 23
 }
 
+// The options table of the report says where gravity's work went by the end of each run: the
+// material's plastic dissipation, the base's friction and the transfers' loss, each over gravity's
+// work, from the last row of the case's timeseries.csv (docs/validation.md, "Options of the core").
+// The hand-made run ends with 400 J/m of gravity's work and 340, 40 and 20 J/m dissipated: 85, 10
+// and 5 % exactly. A case whose folder holds no timeseries.csv (a kept cases.csv record) shows "-".
+TEST(ValidationReport, OptionsTableSaysWhereGravitysWorkWent) {
+  const fs::path python = "/usr/bin/python3";
+  if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
+  const fs::path script = fs::path(RUNOUT_SOURCE_DIR) / "tests" / "validation" / "validation_report.py";
+  ScratchFolder scratch("validation_report_energy");
+  write_study(scratch.path(), {"options_flip0.9_1,options,flip0.9_1,finished,0.85,0.25,0.8,0.1875,0.247,0.001,0.025,1281,3,false",
+                               "options_flip0.9_2,options,flip0.9_2,finished,0.83,0.25,0.9,0.1875,0.247,0.001,0.0125,6386,36,false"});
+  fs::create_directories(scratch / "cases" / "options_flip0.9_1");
+  write_whole_file(scratch / "cases" / "options_flip0.9_1" / "timeseries.csv",
+                   "time_s,front_m,gravity_work_J_m,plastic_dissipation_J_m,contact_dissipation_J_m,transfer_dissipation_J_m\n"
+                   "0,0.1875,0,0,0,0\n0.5,0.9,300,250,30,20\n1.0,1.0375,400,340,40,20\n");
+  const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
+  std::ifstream in(scratch / "report" / "validation.md");
+  std::map<std::string, std::string> shares;  // the column's cell, by the row's h
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| flip0.9 |", 0) != 0) continue;
+    std::vector<std::string> cells;
+    for (std::size_t at = 1, next; (next = line.find(" |", at)) != std::string::npos; at = next + 2)
+      cells.push_back(line.substr(at + 1, next - at - 1));
+    ASSERT_GE(cells.size(), 8u) << line;
+    shares[cells[1]] = cells[6];
+  }
+  EXPECT_EQ(shares["0.025"], "+85.0 %, +10.0 %, +5.0 %");
+  EXPECT_EQ(shares["0.0125"], "-");
+}
+
 }  // namespace
 }  // namespace runout::app
