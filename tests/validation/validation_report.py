@@ -418,12 +418,14 @@ def convergence(study, out, checks):
 
             out.append(f"\n{title}, a = {label[1:]}: {order_text('delta_L_m', 'dL')}; {order_text('H_fin_m', 'H_fin')}; "
                        f"{order_text('bulk', 'the 99 %-mass front - L_ini')}\n")
-            out.append("| h (m) | points | dL (m) | error of dL | 99 %-mass front - L_ini (m) | H_fin (m) | volume change | steps | CPU time (s) | wall time (s) |")
-            out.append("|---|---|---|---|---|---|---|---|---|---|")
+            out.append("| h (m) | points | dL (m) | error of dL | 99 %-mass front - L_ini (m) | H_fin (m) | volume change | "
+                       "gravity's work: to the material, the base, the transfers | steps | CPU time (s) | wall time (s) |")
+            out.append("|---|---|---|---|---|---|---|---|---|---|---|")
             for r, f, b in zip(rows, fs, bulk):
                 out.append(f"| {fmt(number(r['cell_size_m']), 4)} | {r['n_points']} | {dl_text(r, 4)} | {pct(rel(f, reference))} | "
                            f"{fmt(b, 4)} | {fmt(number(r['H_fin_m']), 4)} | {pct(number(r['volume_relative_change']), 2)} | "
-                           f"{r['n_steps']} | {fmt(number(r['cpu_time_s']))} | {fmt(number(r['wall_time_s']))} |")
+                           f"{energy_shares(study, r['case'])} | {r['n_steps']} | {fmt(number(r['cpu_time_s']))} | "
+                           f"{fmt(number(r['wall_time_s']))} |")
             if len(fs) >= 2:
                 change = finest_change(fs)
                 # A runout the domain's end held is no measure of convergence: the check cannot pass on it.
