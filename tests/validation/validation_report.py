@@ -452,10 +452,12 @@ def energy_shares(study, case):
 
 
 def options(study, out, series):
-    """The core's options at a = 3.2, each against the default's extrapolated runout."""
+    """The core's options at a = 3.2, each against the default's extrapolated runout (its finest
+    where the default's series has no extrapolation)."""
     base = series.get(("convergence", "a3.2"))
     reference = base[3] if base else float("nan")
-    out.append(f"\n### Options of the core at a = 3.2 (error against the default's extrapolated dL = {fmt(reference, 4)} m)\n")
+    what = "extrapolated" if base and base[4] else "finest"
+    out.append(f"\n### Options of the core at a = 3.2 (error against the default's {what} dL = {fmt(reference, 4)} m)\n")
     out.append("| option | h (m) | dL (m) | error | H_fin (m) | volume change | gravity's work: to the material, the base, "
                "the transfers | CPU time (s) |")
     out.append("|---|---|---|---|---|---|---|---|")
@@ -588,13 +590,15 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
         pts = [(c, e) for c, e in zip(cpu, errors) if e > 0 and finite(c)]
         if pts:
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"{group}, a = {label[1:]}" + ("" if extrapolated else " (vs finest)"))
+    base = series.get(("convergence", "a3.2"))
+    what = "extrapolated" if base and base[4] else "finest"
     for label, rows in curves.items():
         pts = [(run_time(r), abs(rel(number(r["delta_L_m"]), option_reference))) for r in rows]
         pts = [p for p in pts if finite(p[0]) and finite(p[1]) and p[1] > 0]
         if pts:
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], "x:", label=f"option {label}, a = 3.2")
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "x:", label=f"option {label}, a = 3.2 (vs the default's {what})")
     ax.set_xscale("log"); ax.set_yscale("log")
-    ax.set_xlabel("CPU time of the run (s; wall x threads where the study did not time it)"); ax.set_ylabel("|delta_L - extrapolated| / extrapolated")
+    ax.set_xlabel("CPU time of the run (s; wall x threads where the study did not time it)"); ax.set_ylabel("|dL - reference| / reference")
     # Beside the axes: with a series for every convergence group inside them it hid the points.
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5)); ax.grid(True, which="both", alpha=0.3)
     save(fig, "error_vs_run_time.png")
