@@ -451,12 +451,16 @@ def energy_shares(study, case):
                      ("plastic_dissipation_J_m", "contact_dissipation_J_m", "transfer_dissipation_J_m"))
 
 
-def options(study, out, series):
-    """The core's options at a = 3.2, each against the default's extrapolated runout (its finest
-    where the default's series has no extrapolation)."""
+def default_reference(series):
+    """What the options are measured against: the default's (group `convergence`, a = 3.2)
+    extrapolated runout, or its finest where the series has no extrapolation; and which of the two."""
     base = series.get(("convergence", "a3.2"))
-    reference = base[3] if base else float("nan")
-    what = "extrapolated" if base and base[4] else "finest"
+    return (base[3] if base else float("nan")), ("extrapolated" if base and base[4] else "finest")
+
+
+def options(study, out, series):
+    """The core's options at a = 3.2, each against the default's runout (default_reference)."""
+    reference, what = default_reference(series)
     out.append(f"\n### Options of the core at a = 3.2 (error against the default's {what} dL = {fmt(reference, 4)} m)\n")
     out.append("| option | h (m) | dL (m) | error | H_fin (m) | volume change | gravity's work: to the material, the base, "
                "the transfers | CPU time (s) |")
@@ -590,8 +594,7 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
         pts = [(c, e) for c, e in zip(cpu, errors) if e > 0 and finite(c)]
         if pts:
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"{group}, a = {label[1:]}" + ("" if extrapolated else " (vs finest)"))
-    base = series.get(("convergence", "a3.2"))
-    what = "extrapolated" if base and base[4] else "finest"
+    what = default_reference(series)[1]
     for label, rows in curves.items():
         pts = [(run_time(r), abs(rel(number(r["delta_L_m"]), option_reference))) for r in rows]
         pts = [p for p in pts if finite(p[0]) and finite(p[1]) and p[1] > 0]
