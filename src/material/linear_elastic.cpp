@@ -5,9 +5,9 @@
 namespace runout {
 
 void validate(const LinearElastic& model) {
-  require_parameter(model.youngs_modulus > 0.0, "linear elastic", "Young's modulus must be > 0 Pa",
-                    model.youngs_modulus);
-  require_parameter(model.poisson_ratio > -1.0 && model.poisson_ratio < 0.5, "linear elastic",
+  constexpr const char* name = "linear elastic";
+  require_parameter(model.youngs_modulus > 0.0, name, "Young's modulus must be > 0 Pa", model.youngs_modulus);
+  require_parameter(model.poisson_ratio > -1.0 && model.poisson_ratio < 0.5, name,
                     "Poisson's ratio must lie in (-1, 0.5)", model.poisson_ratio);
 }
 

@@ -141,7 +141,7 @@ class Study:
     def __init__(self, folders):
         """The cases of one or more study folders; a case finished in a later folder replaces the
         same case of an earlier one, and an unfinished one never replaces a finished one."""
-        self.cases, self.folder_of = {}, {}
+        self.cases, self.folder_of, self.read = {}, {}, {}  # read: each series file, read once
         for folder in folders:
             for row in read_csv(os.path.join(folder, "cases.csv")):
                 name, earlier = row["case"], self.cases.get(row["case"])
@@ -167,7 +167,9 @@ class Study:
 
     def series(self, case, name):
         path = os.path.join(self.folder_of.get(case, ""), "cases", case, name)
-        return read_csv(path) if os.path.exists(path) else None
+        if path not in self.read:
+            self.read[path] = read_csv(path) if os.path.exists(path) else None
+        return self.read[path]
 
     def with_series(self, case, name):
         """A finished case and one of its CSV series, or (None, None)."""
@@ -439,16 +441,22 @@ def convergence(study, out, checks):
     return series
 
 
+DISSIPATIONS = [("material", "plastic_dissipation_J_m"), ("base", "contact_dissipation_J_m"),
+                ("transfers", "transfer_dissipation_J_m")]
+
+
+def dissipation_shares(sample):
+    """What the material's plastic work, the base's friction and the transfers' loss had taken of
+    gravity's work by one row of a timeseries.csv: [(name, share)], in DISSIPATIONS' order."""
+    gravity = number(sample["gravity_work_J_m"])
+    return [(name, number(sample[key]) / gravity) for name, key in DISSIPATIONS]
+
+
 def energy_shares(study, case):
-    """Where gravity's work went by the end of a case (its timeseries.csv), in per cent of it: the
-    material's plastic dissipation, the base's friction and the transfers' loss; "-" without one."""
+    """Where gravity's work went by the end of a case (its timeseries.csv), in per cent; "-"
+    without one."""
     ts = study.series(case, "timeseries.csv")
-    if not ts:
-        return "-"
-    last = ts[-1]
-    gravity = number(last["gravity_work_J_m"])
-    return ", ".join(pct(number(last[key]) / gravity) for key in
-                     ("plastic_dissipation_J_m", "contact_dissipation_J_m", "transfer_dissipation_J_m"))
+    return ", ".join(pct(share) for _, share in dissipation_shares(ts[-1])) if ts else "-"
 
 
 def default_reference(series):

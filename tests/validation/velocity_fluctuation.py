@@ -15,13 +15,13 @@ end (timeseries.csv): what gravity did, and the shares the material, the base an
 took. Used in docs/validation.md, "Options of the core and Young's modulus".
 Needs Debian's python3-vtk9.
 """
-import csv
 import os
 import sys
 
 import numpy as np
 
 from run_frames import listed_frames, metrics_of, read_points
+from validation_report import dissipation_shares, read_csv
 
 
 def unresolved_share(x, v, volume, square):
@@ -47,16 +47,6 @@ def unresolved_share(x, v, volume, square):
     return np.sum(volume * (left ** 2).sum(1)) / total if total > 0 else 0.0
 
 
-def energy_budget(case):
-    with open(os.path.join(case, "timeseries.csv")) as f:
-        last = list(csv.DictReader(f))[-1]
-    gravity = float(last["gravity_work_J_m"])
-    shares = [(name, float(last[key]) / gravity) for name, key in
-              [("material", "plastic_dissipation_J_m"), ("base", "contact_dissipation_J_m"),
-               ("transfers", "transfer_dissipation_J_m")]]
-    return gravity, shares
-
-
 def main(argv):
     if not argv:
         raise SystemExit(__doc__)
@@ -68,9 +58,9 @@ def main(argv):
             x, v = position[:, [0, 2]], fields["velocity"][:, [0, 2]]
             if np.any(v):
                 print(f"  t = {time:.3f} s: {unresolved_share(x, v, fields['volume'], square):.2e}")
-        gravity, shares = energy_budget(case)
-        print(f"  at the end: gravity did {gravity:.1f} J/m; dissipated by " +
-              ", ".join(f"the {name} {100 * share:.1f} %" for name, share in shares))
+        last = read_csv(os.path.join(case, "timeseries.csv"))[-1]
+        print(f"  at the end: gravity did {float(last['gravity_work_J_m']):.1f} J/m; dissipated by " +
+              ", ".join(f"the {name} {100 * share:.1f} %" for name, share in dissipation_shares(last)))
 
 
 if __name__ == "__main__":

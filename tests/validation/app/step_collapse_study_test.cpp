@@ -127,6 +127,10 @@ std::map<std::string, std::map<std::string, std::string>> read_table(const fs::p
   return rows;
 }
 
+// Debian's Python, which .ci/setup gives NumPy and Matplotlib, and the report script it runs.
+const fs::path python = "/usr/bin/python3";
+const fs::path script = fs::path(RUNOUT_SOURCE_DIR) / "tests" / "validation" / "validation_report.py";
+
 void write_study(const fs::path& folder, const std::vector<std::string>& rows) {
   fs::create_directories(folder);
   std::string text =
@@ -137,9 +141,7 @@ void write_study(const fs::path& folder, const std::vector<std::string>& rows) {
 }
 
 TEST(ValidationReport, TakesEachCaseFromTheLastFolderThatFinishedIt) {
-  const fs::path python = "/usr/bin/python3";  // Debian's, which .ci/setup gives NumPy and Matplotlib
   if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
-  const fs::path script = fs::path(RUNOUT_SOURCE_DIR) / "tests" / "validation" / "validation_report.py";
   ScratchFolder scratch("validation_report");
   const std::string row12 = "table1_coulomb_row12,table1_coulomb,row12,";
   const std::string row23 = "table1_coulomb_row23,table1_coulomb,row23,";
@@ -189,9 +191,7 @@ TEST(ValidationReport, TakesEachCaseFromTheLastFolderThatFinishedIt) {
 // The hand-made run ends with 400 J/m of gravity's work and 340, 40 and 20 J/m dissipated: 85, 10
 // and 5 % exactly. A case whose folder holds no timeseries.csv (a kept cases.csv record) shows "-".
 TEST(ValidationReport, OptionsTableSaysWhereGravitysWorkWent) {
-  const fs::path python = "/usr/bin/python3";
   if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
-  const fs::path script = fs::path(RUNOUT_SOURCE_DIR) / "tests" / "validation" / "validation_report.py";
   ScratchFolder scratch("validation_report_energy");
   write_study(scratch.path(), {"options_flip0.9_1,options,flip0.9_1,finished,0.85,0.25,0.8,0.1875,0.247,0.001,0.025,1281,3,false",
                                "options_flip0.9_2,options,flip0.9_2,finished,0.83,0.25,0.9,0.1875,0.247,0.001,0.0125,6386,36,false"});
