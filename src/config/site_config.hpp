@@ -72,6 +72,12 @@ enum class FrictionNodes { wall_line, normal_reaction };
 // so a layer thinner than a cell slips there at that strength), or nothing (the lowest node row is
 // held at rest whatever the reaction, the model before 2026-12-21; docs/theory.md, "Walls and base").
 enum class NoSlipLimit { layer_strength, none };
+// What limits the Coulomb base's friction: nothing (tan(phi_b) times the normal reaction), or also
+// the steady-shear strength of the material on the base (Davis 1968, c cos(phi) + sigma_n sin(phi)
+// at psi = 0): a base stronger than that holds the material still and the flow shears in a zone of
+// the material just above it, which a rate-independent material gives no thickness of its own, so
+// the slip at that strength stands for it at every cell size (docs/theory.md, "Walls and base").
+enum class FrictionLimit { none, material_strength };
 enum class ShapeFunction { bspline2, linear };
 enum class Seeding { gmsh, lattice };
 enum class TransferScheme { usl, musl };
@@ -95,6 +101,7 @@ struct BaseConfig {
   double layer_thickness = 0.0;     // m, weak layer thickness; 0 = layer_cells cells
   LayerKind layer_kind = LayerKind::band;
   FrictionNodes friction_nodes = FrictionNodes::wall_line;  // coulomb only
+  FrictionLimit friction_limit = FrictionLimit::none;       // coulomb only
   NoSlipLimit no_slip_limit = NoSlipLimit::layer_strength;  // weak_layer only
 };
 

@@ -226,6 +226,15 @@ std::vector<SiteKey> make_site_keys() {
           "whatever it takes; the model before 2026-12-21)."),
       std::string("none"),
       std::function<bool(const S&)>([](const S& s) { return s.base.model == BaseModel::weak_layer; })));
+  keys.push_back(added_later(
+      choice<S, FrictionLimit>(
+          "base.friction_limit", {"none", "material_strength"}, [](auto& s) -> auto& { return s.base.friction_limit; },
+          "What limits the Coulomb base's friction (coulomb only): nothing (tan(phi_b) times the normal reaction), "
+          "or also the steady-shear strength of the material on the base, c cos(phi) + sigma_n sin(phi) at psi = 0 "
+          "(a base stronger than that holds the material still, and the flow shears in a zone of the material just "
+          "above it that a rate-independent material gives no thickness: the slip at that strength stands for it)."),
+      std::string("none"),
+      std::function<bool(const S&)>([](const S& s) { return s.base.model == BaseModel::coulomb; })));
   // [walls]
   keys.push_back(real<S>("walls.back_friction_angle_deg", degree, closed(0, 89),
                          [](auto& s) -> auto& { return s.walls.back_friction_angle; },

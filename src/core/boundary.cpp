@@ -43,6 +43,12 @@ HeldColumn blend(double wall_free, double inside_free, double inside_held_still,
           (1.0 - held) * inside_free - held * inside_held_still};
 }
 
+// The most tangential impulse the strength of the material on a wall lets it take in a step of dt
+// (Wall::holding_*), where the wall's normal impulse on it is `push`.
+double strength_impulse(const domain::Wall& wall, double push, double cell_size, double dt) {
+  return wall.holding_tan_friction * push + wall.holding_cohesion * cell_size * dt;
+}
+
 bool no_slip(const WallState& state) { return !std::isfinite(state.wall.friction_coefficient); }
 
 // A no-slip wall that holds the material with at most its strength (Wall::holding_cohesion).
@@ -295,8 +301,7 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
       push = std::max(0.0, push);
       total_push += push;
       if (holds_with_strength(state)) {
-        const double limit = state.wall.holding_tan_friction * push + state.wall.holding_cohesion * grid_.cell_size * dt;
-        steps_[w].held[contact.along] = hold(grid, contact, tangent, limit);
+        steps_[w].held[contact.along] = hold(grid, contact, tangent, strength_impulse(state.wall, push, grid_.cell_size, dt));
       }
       if (!frictional) continue;
       // Coulomb: the tangential impulse is at most mu times the normal one, shared among the wall
@@ -305,6 +310,10 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
       // positive part), a node inside together with its ghost image, whose real material moves
       // with it (the image keeps the tangential velocity). The wall node holds the real material's
       // share and its image's, half of its doubled mass each.
+      // A Coulomb wall limited by the strength of the material on it (holding_*; infinite
+      // cohesion, the default, leaves mu alone): the material shears at that strength rather
+      // than take more from the wall.
+      const double friction = std::min(mu * push, strength_impulse(state.wall, push, grid_.cell_size, dt));
       double share[GridGeometry::ghost + 1] = {1.0};
       double shares = 1.0;
       if (state.wall.friction_follows_reaction) {
@@ -317,13 +326,13 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
         }
         if (shares <= 0.0) continue;
       }
-      slow_down(grid.velocity[wall_node][tangent], mu * push * share[0] / shares, 0.5 * grid.mass[wall_node]);
+      slow_down(grid.velocity[wall_node][tangent], friction * share[0] / shares, 0.5 * grid.mass[wall_node]);
       for (int k = 1; k <= GridGeometry::ghost; ++k) {
         if (share[k] <= 0.0) continue;
         const int inside = contact.nodes[GridGeometry::ghost + k].node;
         const int ghost_node = contact.nodes[GridGeometry::ghost - k].node;
         const double before = grid.velocity[inside][tangent];
-        slow_down(grid.velocity[inside][tangent], mu * push * share[k] / shares, grid.mass[inside]);
+        slow_down(grid.velocity[inside][tangent], friction * share[k] / shares, grid.mass[inside]);
         grid.velocity[ghost_node][tangent] += grid.velocity[inside][tangent] - before;
       }
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <numeric>
 #include <sstream>
 
 namespace runout::domain {
@@ -36,7 +37,8 @@ Material weakened_copy(const Material& material, const config::BaseConfig& base)
   return weak;
 }
 
-// What a no-slip base holds the material with, per unit area, before it slips along the base: the
+// What a no-slip base holds the material with, per unit area, before it slips along the base (and
+// the most a Coulomb base with base.friction_limit = "material_strength" takes from it): the
 // strength of a layer of the material sheared along the base in steady plastic flow, c* + sigma_n
 // tan(delta*), c* = c cos(phi) cos(psi) / (1 - sin(phi) sin(psi)) and tan(delta*) = sin(phi)
 // cos(psi) / (1 - sin(phi) sin(psi)) (Davis 1968; c + sigma_n tan(phi) at psi = phi), peak values,
@@ -112,6 +114,11 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   if (site.base.model == config::BaseModel::coulomb) {
     base.friction_coefficient = std::tan(site.base.friction_angle);
     base.friction_follows_reaction = site.base.friction_nodes == config::FrictionNodes::normal_reaction;
+    if (site.base.friction_limit == config::FrictionLimit::material_strength) {
+      std::vector<int> on_the_base(scene.materials.size());
+      std::iota(on_the_base.begin(), on_the_base.end(), 0);
+      hold_with_strength(base, scene.materials, on_the_base);
+    }
   } else {
     base.friction_coefficient = infinite_friction;
     scene.weak_layer.active = true;
@@ -190,7 +197,10 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   }
   physics.active.push_back(site.base.model == config::BaseModel::coulomb
                                ? "Coulomb friction on the base (phi_b = " + degrees(site.base.friction_angle) +
-                                     (base.friction_follows_reaction ? ", on the nodes its normal reaction reaches)" : ")")
+                                     (base.friction_follows_reaction ? ", on the nodes its normal reaction reaches" : "") +
+                                     (std::isfinite(base.holding_cohesion)
+                                          ? "; at most the strength of the material on it in steady shear, Davis 1968)"
+                                          : ")")
                                : "no-slip base with a weakened layer " +
                                      (site.base.layer_thickness > 0.0
                                           ? (std::ostringstream() << site.base.layer_thickness << " m").str()

@@ -48,7 +48,7 @@ struct Wall {
   // No-slip walls (friction_coefficient infinite): the most shear the wall holds the material with,
   // per unit area, cohesion + tan_friction * sigma_n (the steady-shear strength of the material on
   // it); beyond that the material slips along the wall at that stress. Infinite cohesion: held
-  // whatever it takes.
+  // whatever it takes. Contact walls with Coulomb friction: the friction is at most that strength.
   double holding_cohesion = std::numeric_limits<double>::infinity();  // Pa
   double holding_tan_friction = 0.0;
 };

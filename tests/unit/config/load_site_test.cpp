@@ -398,6 +398,14 @@ TEST(ConfigHash, KeyAddedLaterIsLeftOutAtItsEarlierBehaviour) {
   const SiteConfig held = load_site(minimal_site, {"base.model=weak_layer", "base.no_slip_limit=none"});
   EXPECT_EQ(canonical_dump(held).find("base.no_slip_limit"), std::string::npos);
   EXPECT_NE(held.config_hash, weak.config_hash);
+  // base.friction_limit acts on the Coulomb base alone, and "none" is the base before the key: the
+  // default site keeps its hash, the limit is hashed, and under the weak layer it is left out.
+  EXPECT_EQ(canonical_dump(site).find("base.friction_limit"), std::string::npos);
+  const SiteConfig limited = load_site(minimal_site, {"base.friction_limit=material_strength"});
+  EXPECT_NE(canonical_dump(limited).find("base.friction_limit = \"material_strength\"\n"), std::string::npos);
+  EXPECT_NE(limited.config_hash, site.config_hash);
+  EXPECT_EQ(load_site(minimal_site, {"base.model=weak_layer", "base.friction_limit=material_strength"}).config_hash,
+            weak.config_hash);
   // [material.inertial] likewise: without the table (a rate-independent friction, the material
   // before the keys) none of its keys is hashed; with it, the diameter is, and the rise and I0
   // where they differ from their defaults (the values they had when the keys came).

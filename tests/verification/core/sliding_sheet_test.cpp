@@ -9,6 +9,11 @@
 //   "Theories of plasticity and the failure of soil masses"), sigma_n = rho g T the sheet's weight:
 //   du/dt = -(g sin(phi_b) + c cos(phi_b) / (rho T)), whether the grid resolves the layer's shear
 //   or the layer, thinner than a cell, slips along the base at that strength.
+// - Coulomb base stronger than the material's steady-shear strength (phi_b = 40 deg: tan 40 deg =
+//   0.84 against sin 30 deg = 0.50), its friction limited by that strength (base.friction_limit =
+//   "material_strength"): the material sheared along the base can carry no more than Davis's
+//   strength of the material (phi = 30 deg, c = 1 Pa, psi = 0), so du/dt = -(g sin(phi) +
+//   c cos(phi) / (rho T)), whatever T; pushed at 2 m/s, so that it still moves at the fit's end.
 // Measured: the least-squares slope of the mean velocity over t = 0.05-0.3 s.
 //
 // Until 2026-12-21 the no-slip base held its lowest node row at rest whatever that took
@@ -39,7 +44,10 @@ constexpr double h = 0.0125;
 constexpr double g = 9.81;
 constexpr double density = 1600.0;     // granular_phi30
 constexpr double layer_cohesion = 1.0;  // Pa, base.layer_cohesion_kPa's default
+constexpr double cohesion = 1.0;        // Pa, granular_phi30
+const double phi = 30.0 * M_PI / 180.0;  // granular_phi30, psi = 0
 const double phi_b = 10.0 * M_PI / 180.0;
+const double rough_phi_b = 40.0 * M_PI / 180.0;
 
 struct Slide {
   double speed_after_transient = 0.0;  // mean velocity at t = 0.05 s, m/s
@@ -55,14 +63,21 @@ double mean_velocity_x(const core::Points& points) {
   return momentum / mass;
 }
 
-Slide slide_sheet(double thickness_cells, config::BaseModel base,
-                  config::NoSlipLimit limit = config::NoSlipLimit::layer_strength) {
+struct Base {
+  config::BaseModel model = config::BaseModel::coulomb;
+  double friction_angle = phi_b;
+  config::NoSlipLimit no_slip_limit = config::NoSlipLimit::layer_strength;
+  config::FrictionLimit friction_limit = config::FrictionLimit::none;
+};
+
+Slide slide_sheet(double thickness_cells, const Base& base, double push_speed = 1.0) {
   config::SiteConfig site = testing::step_collapse_site(h, 1.0);
   site.step.domain_length = 2.0;
   site.grid.seeding = config::Seeding::lattice;
-  site.base.model = base;
-  site.base.friction_angle = phi_b;
-  site.base.no_slip_limit = limit;
+  site.base.model = base.model;
+  site.base.friction_angle = base.friction_angle;
+  site.base.no_slip_limit = base.no_slip_limit;
+  site.base.friction_limit = base.friction_limit;
   domain::Scene scene = domain::build_scene(site);
   // The sheet in place of the column, on the base alone (no back wall, gate or end wall near it).
   const double thickness = thickness_cells * h, x0 = 0.2, length = 0.5;
@@ -78,7 +93,7 @@ Slide slide_sheet(double thickness_cells, config::BaseModel base,
   simulation.form_initial_state();
   core::SimulationState state = simulation.state();
   for (std::size_t p = 0; p < state.points.size(); ++p) {
-    state.points.v[p] = Vec2(1.0, 0.0);
+    state.points.v[p] = Vec2(push_speed, 0.0);
     state.points.C[p].setZero();
   }
   simulation.restore(state);
@@ -108,7 +123,7 @@ Slide slide_sheet(double thickness_cells, config::BaseModel base,
 class SlidingSheet : public ::testing::TestWithParam<double> {};
 
 TEST_P(SlidingSheet, OnTheCoulombBaseDeceleratesAtGTanPhiB) {
-  const Slide slide = slide_sheet(GetParam(), config::BaseModel::coulomb);
+  const Slide slide = slide_sheet(GetParam(), {});
   RecordProperty("deceleration_m_s2", std::to_string(slide.deceleration));
   // 1 %, as the block on the incline: the sheet's elastic vibration after the push (period ~1 ms)
   // averages out over the 0.25 s of the fit; the sheet still moves at 0.48 m/s at its end.
@@ -118,7 +133,7 @@ TEST_P(SlidingSheet, OnTheCoulombBaseDeceleratesAtGTanPhiB) {
 class WeakLayerSheet : public ::testing::TestWithParam<double> {};
 
 TEST_P(WeakLayerSheet, DeceleratesAtTheLayersStrength) {
-  const Slide slide = slide_sheet(GetParam(), config::BaseModel::weak_layer);
+  const Slide slide = slide_sheet(GetParam(), {.model = config::BaseModel::weak_layer});
   RecordProperty("speed_at_0.05_s_m_s", std::to_string(slide.speed_after_transient));
   RecordProperty("deceleration_m_s2", std::to_string(slide.deceleration));
   const double thickness = GetParam() * h;
@@ -133,10 +148,26 @@ TEST_P(WeakLayerSheet, DeceleratesAtTheLayersStrength) {
 // The base held at rest whatever it takes (the model before 2026-12-21, kept as an option): the
 // sheet half a cell thick loses most of its momentum at once, whatever the layer's strength.
 TEST(WeakLayerSheetHeldWhateverItTakes, LosesMostOfItsMomentumInTheFirstSteps) {
-  const Slide slide = slide_sheet(0.5, config::BaseModel::weak_layer, config::NoSlipLimit::none);
+  const Slide slide =
+      slide_sheet(0.5, {.model = config::BaseModel::weak_layer, .no_slip_limit = config::NoSlipLimit::none});
   RecordProperty("speed_at_0.05_s_m_s", std::to_string(slide.speed_after_transient));
   // 0.18 m/s measured; the layer's strength alone would leave 0.91 m/s.
   EXPECT_LT(slide.speed_after_transient, 0.5);
+}
+
+class RoughBaseSheet : public ::testing::TestWithParam<double> {};
+
+TEST_P(RoughBaseSheet, DeceleratesAtTheMaterialsStrengthWhereTheFrictionIsLimitedByIt) {
+  const Slide slide = slide_sheet(
+      GetParam(), {.friction_angle = rough_phi_b, .friction_limit = config::FrictionLimit::material_strength}, 2.0);
+  RecordProperty("deceleration_m_s2", std::to_string(slide.deceleration));
+  const double expected = g * std::sin(phi) + cohesion * std::cos(phi) / (density * GetParam() * h);
+  // 1 %, as on the Coulomb base above: the elastic vibration after the push, averaged over the fit.
+  // Measured (2026-12-22): 4.995, 4.948, 4.922, 4.910 against 4.992, 4.948, 4.927, 4.916. Unlimited
+  // (base.friction_limit = "none") the base takes 7.03-7.05 m/s2 at every T, 41-43 % more: more
+  // than the material can carry, less than g tan(phi_b) = 8.23 m/s2 (the sheet shears over the
+  // base's nodes).
+  EXPECT_NEAR(slide.deceleration, expected, 0.01 * expected);
 }
 
 std::string cells_name(const ::testing::TestParamInfo<double>& info) {
@@ -144,6 +175,7 @@ std::string cells_name(const ::testing::TestParamInfo<double>& info) {
 }
 INSTANTIATE_TEST_SUITE_P(Thickness, SlidingSheet, ::testing::Values(0.5, 1.0, 2.0, 4.0), cells_name);
 INSTANTIATE_TEST_SUITE_P(Thickness, WeakLayerSheet, ::testing::Values(0.5, 1.0, 2.0, 4.0), cells_name);
+INSTANTIATE_TEST_SUITE_P(Thickness, RoughBaseSheet, ::testing::Values(0.5, 1.0, 2.0, 4.0), cells_name);
 
 }  // namespace
 }  // namespace runout
