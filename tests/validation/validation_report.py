@@ -393,6 +393,7 @@ def convergence(study, out, checks):
                          ("convergence_phi_b20", "Coulomb base, phi_b = 20 deg"),
                          ("convergence_phi_b25", "Coulomb base, phi_b = 25 deg"),
                          ("convergence_phi_b40", "Coulomb base, phi_b = 40 deg"),
+                         ("convergence_friction_limit", "Coulomb base, its friction at most the material's strength (not frozen)"),
                          ("convergence_weak_layer", "C2009's weak layer"),
                          ("convergence_weak_layer_fixed", "C2009's weak layer, 12.5 mm thick at every h")]:
         for label in series_labels(study, group):
