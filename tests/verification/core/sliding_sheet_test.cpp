@@ -164,9 +164,10 @@ TEST_P(RoughBaseSheet, DeceleratesAtTheMaterialsStrengthWhereTheFrictionIsLimite
   const double expected = g * std::sin(phi) + cohesion * std::cos(phi) / (density * GetParam() * h);
   // 1 %, as on the Coulomb base above: the elastic vibration after the push, averaged over the fit.
   // Measured (2026-12-22): 4.995, 4.948, 4.922, 4.910 against 4.992, 4.948, 4.927, 4.916. Unlimited
-  // (base.friction_limit = "none") the base takes 7.03-7.05 m/s2 at every T, 41-43 % more: more
-  // than the material can carry, less than g tan(phi_b) = 8.23 m/s2 (the sheet shears over the
-  // base's nodes).
+  // (base.friction_limit = "none") the base takes 7.03-7.05 m/s2 at every T, 41-43 % more, and more
+  // than any plane of the material can carry (g tan(phi) = 5.66 m/s2), though less than
+  // g tan(phi_b) = 8.23 m/s2. At phi_b = phi = 30 deg (tried, not a test) the unlimited base lets the
+  // sheet slide as a block at g tan(phi_b), 5.649-5.663 m/s2; limited, 4.910-4.994 as here.
   EXPECT_NEAR(slide.deceleration, expected, 0.01 * expected);
 }
 
