@@ -16,12 +16,10 @@ import sys
 
 import numpy as np
 
-from validation_report import number, read_csv
+from validation_report import DISSIPATIONS, number, read_csv
 
-COLUMNS = [("gravity's work", "gravity_work_J_m"), ("kinetic", "kinetic_J_m"),
-           ("plastic", "plastic_dissipation_J_m"), ("base", "contact_dissipation_J_m"),
-           ("transfers", "transfer_dissipation_J_m"), ("static area", "static_area_m2"),
-           ("flowing area", "flowing_area_m2")]
+COLUMNS = ([("gravity's work", "gravity_work_J_m"), ("kinetic", "kinetic_J_m")] + DISSIPATIONS +
+           [("static area", "static_area_m2"), ("flowing area", "flowing_area_m2")])
 DEFAULT_TIMES = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8]
 
 
