@@ -729,6 +729,20 @@ MaterialConfig load_material(const fs::path& file, const std::vector<Entry>& ove
     throw missing(document, *schema::find_material_key("material.inertial.grain_diameter_mm"),
                   " when [material.inertial] is present");
   }
+  const bool nonlocal = document.has_table("material.nonlocal");
+  if (nonlocal && !mohr_coulomb) {
+    throw ConfigError(file, document.table_line("material.nonlocal"), "material.nonlocal",
+                      "the nonlocal fluidity needs model = \"mohr_coulomb\" (a linear elastic material does not flow)");
+  }
+  if (nonlocal && inertial) {
+    throw ConfigError(file, document.table_line("material.nonlocal"), "material.nonlocal",
+                      "give [material.nonlocal] or [material.inertial], not both: the nonlocal fluidity has its own "
+                      "rate dependence (mu = mu_s + b I)");
+  }
+  if (nonlocal && !document.find("material.nonlocal.grain_diameter_mm")) {
+    throw missing(document, *schema::find_material_key("material.nonlocal.grain_diameter_mm"),
+                  " when [material.nonlocal] is present");
+  }
   // Residual values not given are the initial ones: that parameter does not soften. Without the
   // table nothing softens, and the residual values equal the initial ones.
   if (!material.softening || !document.find("material.softening.residual_friction_angle_deg")) {

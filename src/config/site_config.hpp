@@ -57,6 +57,10 @@ struct MaterialConfig {
   double grain_diameter = 0.0;      // m; > 0 exactly when [material.inertial] is present (phi rises with I)
   double friction_rise = 0.26;      // mu_2 - mu_s
   double reference_inertial_number = 0.279;  // I0
+  // [material.nonlocal]: the nonlocal granular fluidity (Kamrin and Koval 2012).
+  double nonlocal_grain_diameter = 0.0;  // m; > 0 exactly when [material.nonlocal] is present
+  double nonlocal_amplitude = 0.48;      // A
+  double local_slope = 0.9377;           // b
   double k0 = 0.0;                  // at-rest earth pressure coefficient; 0 = 1 - sin(phi)
 };
 

@@ -441,6 +441,26 @@ std::vector<MaterialKey> make_material_keys() {
                                      "I0, the inertial number at which half the rise is reached. 0.279 for glass "
                                      "beads (Jop, Forterre and Pouliquen 2006)."),
                              0.279));
+  // [material.nonlocal]: present = the material flows by the nonlocal granular fluidity.
+  keys.push_back(with_presence(added_later(real<M>("material.nonlocal.grain_diameter_mm", millimetre, open_closed(0, 1e4),
+                                                   [](auto& m) -> auto& { return m.nonlocal_grain_diameter; },
+                                                   "Grain diameter d of the nonlocal granular fluidity (Kamrin and "
+                                                   "Koval 2012): the cooperativity length xi = A d / sqrt(|mu - "
+                                                   "mu_s|) and the local law mu = mu_s + b I, I = gamma_dot d / "
+                                                   "sqrt(p / rho), with mu_s = sin(friction_angle). Not with "
+                                                   "[material.inertial]."),
+                                           0.0),
+                               Presence::optional, "required with [material.nonlocal]"));
+  keys.push_back(added_later(real<M>("material.nonlocal.amplitude", dimensionless, open_closed(0, 100),
+                                     [](auto& m) -> auto& { return m.nonlocal_amplitude; },
+                                     "A, the nonlocal amplitude of xi = A d / sqrt(|mu - mu_s|). 0.48 for glass "
+                                     "beads (Kamrin and Koval 2012)."),
+                             0.48));
+  keys.push_back(added_later(real<M>("material.nonlocal.local_slope", dimensionless, open_closed(0, 100),
+                                     [](auto& m) -> auto& { return m.local_slope; },
+                                     "b, the slope of the local law mu = mu_s + b I. 0.9377 for glass beads (Kamrin "
+                                     "and Koval 2012)."),
+                             0.9377));
   return keys;
 }
 

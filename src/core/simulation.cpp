@@ -78,6 +78,8 @@ Simulation::Simulation(const domain::Scene& scene)
   threads_ = omp_get_max_threads();
   for (const auto& material : scene_.materials) {
     wave_speed_ = std::max(wave_speed_, std::sqrt(p_wave_modulus(material.model) / material.density));
+    const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&material.model);
+    if (mohr_coulomb != nullptr && nonlocal(*mohr_coulomb) && !fluidity_) fluidity_.emplace(grid_.geometry);
   }
   seed_zones();
 }
@@ -205,10 +207,34 @@ Mat2 Simulation::deformation_increment(std::size_t p, double dt) const {
   return fbar(dF, work_.cell_volume_change[cell] / work_.cell_volume[cell]);
 }
 
+// The nonlocal fluidity's corrections g - g_loc, by point, from the stresses at the start of the
+// step (docs/theory.md, "Nonlocal fluidity"). Points of a material without the fluidity, separated or
+// not confined take no part.
+void Simulation::solve_fluidity() {
+  const std::size_t n = points_.size();
+  fluidity_samples_.assign(n, FluiditySample{});
+  for (std::size_t p = 0; p < n; ++p) {
+    const domain::Material& material = scene_.materials[active_material(p)];
+    const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&material.model);
+    if (mohr_coulomb == nullptr || !nonlocal(*mohr_coulomb) || points_.opening[p] >= max_opening) continue;
+    const StrengthAt strength = strength_at(*mohr_coulomb, points_.eps_p[p]);
+    const StressRatio ratio = stress_ratio(points_.sigma[p], strength.cohesion, strength.friction_angle);
+    if (!(ratio.confinement > 0.0)) continue;
+    fluidity_samples_[p] = {local_fluidity(mohr_coulomb->nonlocal, ratio, material.density),
+                            inverse_square_length(mohr_coulomb->nonlocal, ratio), points_.volume(p)};
+  }
+  try {
+    fluidity_->solve(points_.x, fluidity_samples_, fluidity_correction_);
+  } catch (const std::runtime_error& error) {
+    throw SimulationError(std::string(error.what()) + " at t = " + std::to_string(time_) + " s");
+  }
+}
+
 // The objective stress update of C2009 eqs. 6-9 at every point, with F-bar, into the workspace;
 // on the way, the sums over the new state that the energy guard needs.
 Simulation::StepSums Simulation::update_stress(double dt) {
   const auto& L = work_.velocity_gradient;
+  if (fluidity_) solve_fluidity();
   if (fbar_) {
     // Each strip owns its cells, so the strips sum in parallel, each in point order.
     const PointBins& bins = work_.bins;
@@ -251,8 +277,9 @@ Simulation::StepSums Simulation::update_stress(double dt) {
       const ObjectiveIncrement increment = objective_increment(dF);
       const MaterialState rotated{rotate(points_.sigma[p], increment.rotation), points_.eps_p[p]};
       const domain::Material& material = scene_.materials[active_material(p)];
+      const double correction = fluidity_ ? fluidity_correction_[p] : 0.0;
       const OpeningUpdate opened = update_with_opening(material.model, material.density, rotated, points_.opening[p],
-                                                       increment.d_eps, dt);
+                                                       increment.d_eps, dt, correction);
       const MaterialState& updated = opened.state;
       work_.sigma_next[p] = updated.sigma;
       work_.eps_p_next[p] = updated.eps_p;

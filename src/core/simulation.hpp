@@ -6,11 +6,13 @@
 //   sim.form_initial_state();          // K0 (or gravity) stress + damped relaxation, gate closed
 //   while (sim.time() < end) sim.step();
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/boundary.hpp"
+#include "core/fluidity.hpp"
 #include "core/grid.hpp"
 #include "core/points.hpp"
 #include "core/transfer.hpp"
@@ -206,6 +208,12 @@ class Simulation {
   NodeBox reset_box_;            // the nodes the last step wrote (the next reset clears them)
   PhaseTimes phase_times_;
   int threads_ = 1;
+  // The nonlocal fluidity's field, where a material flows by it (none otherwise: no solve), and
+  // this step's samples and corrections, by point.
+  std::optional<FluidityField> fluidity_;
+  std::vector<FluiditySample> fluidity_samples_;
+  std::vector<double> fluidity_correction_;
+  void solve_fluidity();
 };
 
 }  // namespace runout::core

@@ -185,6 +185,16 @@ Scene build_step_collapse(const config::SiteConfig& site) {
     } else {
       physics.left_out.emplace_back("rate-dependent friction", "the material has no [material.inertial]");
     }
+    if (nonlocal(*mc)) {
+      std::ostringstream fluidity;
+      fluidity << std::setprecision(4) << "nonlocal granular fluidity (Kamrin and Koval 2012): mu = mu_s + "
+               << mc->nonlocal.local_slope << " I locally, xi = " << mc->nonlocal.amplitude
+               << " d / sqrt(|mu - mu_s|), d = " << mc->nonlocal.grain_diameter * 1e3
+               << " mm, mu_s = sin(phi); g solved on the grid every step";
+      physics.active.push_back(fluidity.str());
+    } else {
+      physics.left_out.emplace_back("nonlocal fluidity", "the material has no [material.nonlocal]");
+    }
   } else {
     physics.active.push_back("linear elasticity of '" + material.name + "'");
   }
@@ -247,6 +257,8 @@ Material make_validated_material(const config::MaterialConfig& file, double cell
   }
   // A grain diameter of 0 (no [material.inertial]) leaves the model rate independent (rate_dependent).
   mc = with_inertial_friction(mc, {file.grain_diameter, file.friction_rise, file.reference_inertial_number});
+  // Likewise a nonlocal grain diameter of 0 (no [material.nonlocal]): no fluidity (nonlocal).
+  mc = with_nonlocal_fluidity(mc, {file.nonlocal_grain_diameter, file.nonlocal_amplitude, file.local_slope});
   material.model = mc;
   // Jaky's at-rest coefficient unless the file gives one.
   material.k0 = file.k0 > 0.0 ? file.k0 : 1.0 - std::sin(file.friction_angle);

@@ -42,8 +42,12 @@ double tension_limit(const ConstitutiveModel& model, double eps_p) {
   return std::numeric_limits<double>::infinity();
 }
 
-OpeningUpdate update_with_opening(const ConstitutiveModel& model, const MaterialState& state, double opening,
-                                  const Sym3& d_eps) {
+namespace {
+
+// The opening and closing around a stress update (`update_stress(loading)` -> MaterialState).
+template <class UpdateStress>
+OpeningUpdate with_opening(const ConstitutiveModel& model, const MaterialState& state, double opening,
+                           const Sym3& d_eps, UpdateStress&& update_stress) {
   // Compression closes the opening first: that much of the increment's (in-plane, isotropic)
   // volumetric part loads no contact.
   const double volumetric = d_eps.trace();
@@ -53,7 +57,7 @@ OpeningUpdate update_with_opening(const ConstitutiveModel& model, const Material
   Sym3 loading = d_eps;
   loading.xx += 0.5 * closed;
   loading.zz += 0.5 * closed;
-  const MaterialState updated = update(model, state, loading);
+  const MaterialState updated = update_stress(loading);
   // At the cut-off, the volumetric strain beyond the elastic change of the mean stress opens.
   double opened = 0.0;
   const double limit = tension_limit(model, updated.eps_p);
@@ -68,9 +72,21 @@ OpeningUpdate update_with_opening(const ConstitutiveModel& model, const Material
   return {updated, opening - closed + opened};
 }
 
+}  // namespace
+
+OpeningUpdate update_with_opening(const ConstitutiveModel& model, const MaterialState& state, double opening,
+                                  const Sym3& d_eps) {
+  return with_opening(model, state, opening, d_eps, [&](const Sym3& loading) { return update(model, state, loading); });
+}
+
 OpeningUpdate update_with_opening(const ConstitutiveModel& model, double density, const MaterialState& state,
-                                  double opening, const Sym3& d_eps, double dt) {
+                                  double opening, const Sym3& d_eps, double dt, double fluidity_correction) {
   const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&model);
+  if (mohr_coulomb != nullptr && nonlocal(*mohr_coulomb)) {
+    return with_opening(model, state, opening, d_eps, [&](const Sym3& loading) {
+      return update_with_fluidity(*mohr_coulomb, density, state, loading, dt, fluidity_correction);
+    });
+  }
   if (mohr_coulomb == nullptr || !rate_dependent(*mohr_coulomb)) return update_with_opening(model, state, opening, d_eps);
   const double fraction = inertial_fraction(mohr_coulomb->inertial, equivalent_shear_rate(d_eps, dt),
                                             -state.sigma.trace() / 3.0, density);

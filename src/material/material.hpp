@@ -50,9 +50,11 @@ OpeningUpdate update_with_opening(const ConstitutiveModel& model, const Material
 
 // The same over a step of dt seconds, where a rate-dependent Mohr-Coulomb material (mu(I)) answers at
 // the step's inertial number: its shear rate from d_eps / dt, the mean pressure of `state` (before the
-// step) and the material's density, kg/m3. A rate-independent model gives the update above, bit for bit.
+// step) and the material's density, kg/m3; and a material with the nonlocal fluidity flows at the
+// fluidity g_loc + fluidity_correction (update_with_fluidity; the correction g - g_loc, 1/s, comes from
+// the grid). A rate-independent local model gives the update above, bit for bit.
 OpeningUpdate update_with_opening(const ConstitutiveModel& model, double density, const MaterialState& state,
-                                  double opening, const Sym3& d_eps, double dt);
+                                  double opening, const Sym3& d_eps, double dt, double fluidity_correction = 0.0);
 
 // The largest tensile principal stress the model carries at eps_p, Pa (infinity when none caps it).
 double tension_limit(const ConstitutiveModel& model, double eps_p);

@@ -466,7 +466,8 @@ Eigen::Matrix3d principal_jacobian(const MohrCoulomb& m, const Elasticity& el, c
 MohrCoulomb make_mohr_coulomb(double youngs_modulus, double poisson_ratio, double cohesion, double friction_angle,
                               double dilatancy_angle, double tension_cutoff) {
   const MohrCoulomb model{youngs_modulus, poisson_ratio, cohesion,       friction_angle, dilatancy_angle,
-                          cohesion,       friction_angle, dilatancy_angle, 0.0,           tension_cutoff, {}};
+                          cohesion,       friction_angle, dilatancy_angle, 0.0,           tension_cutoff, {},
+                          {}};
   validate(model);
   return model;
 }
@@ -485,6 +486,29 @@ MohrCoulomb with_inertial_friction(MohrCoulomb model, const InertialFriction& in
   model.inertial = inertial;
   validate(model);
   return model;
+}
+
+MohrCoulomb with_nonlocal_fluidity(MohrCoulomb model, const NonlocalFluidity& nonlocal) {
+  model.nonlocal = nonlocal;
+  validate(model);
+  return model;
+}
+
+MaterialState update_with_fluidity(const MohrCoulomb& model, double density, const MaterialState& state,
+                                   const Sym3& d_eps, double dt, double correction) {
+  if (!nonlocal(model)) return update(model, state, d_eps);
+  const Elasticity el = elasticity_of(model);
+  const Sym3 trial = trial_stress(el, state.sigma, d_eps);
+  const Strength<double> strength = strength_of(model, state.eps_p);
+  const StrengthAt at = strength_at(model, state.eps_p);
+  const StressRatio ratio = stress_ratio(trial, at.cohesion, at.friction_angle);
+  if (!(ratio.confinement > 0.0)) return update(model, state, d_eps);
+  const MaterialState flowed = fluidity_return(model.nonlocal, density, shear_modulus(model), at.cohesion,
+                                               at.friction_angle, trial, state.eps_p, dt, correction);
+  // Beyond the cut-off even after the flow (the trial's shear alone can pass it, the flow takes that
+  // back): the Mohr-Coulomb return to the cut-off.
+  if (principal_stresses(flowed.sigma)[0] > strength.tension) return update(model, state, d_eps);
+  return flowed;
 }
 
 MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction) {
@@ -535,6 +559,15 @@ void validate(const MohrCoulomb& model) {
   require(std::isfinite(model.softening_plastic_strain), "softening plastic strain must be finite",
           model.softening_plastic_strain);
   validate(model.inertial);
+  validate(model.nonlocal);
+  if (nonlocal(model)) {
+    require(model.friction_angle > 0.0 && model.residual_friction_angle > 0.0,
+            "the nonlocal fluidity needs a friction angle > 0 rad (its mu_s = sin(phi))", model.friction_angle);
+    require(!rate_dependent(model),
+            "the nonlocal fluidity has a rate dependence of its own (mu = mu_s + b I): give no mu(I) grain diameter "
+            "beside it",
+            model.inertial.grain_diameter);
+  }
 }
 
 double scaled_softening_strain(double reference_strain, double reference_cell_size, double cell_size) {

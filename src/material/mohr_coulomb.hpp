@@ -14,6 +14,7 @@
 // return never divides by sin(psi) and psi = 0 (isochoric flow) is the ordinary case.
 #include "material/inertial_friction.hpp"
 #include "material/material_state.hpp"
+#include "material/nonlocal_fluidity.hpp"
 #include "material/tensor.hpp"
 
 #include <Eigen/Core>
@@ -34,6 +35,7 @@ struct MohrCoulomb {
   double softening_plastic_strain;  // eps_p at which the residual values are reached; <= 0: none
   double tension_cutoff;            // t, Pa, largest principal stress allowed (>= 0); capped at c cot(phi)
   InertialFriction inertial;        // rate dependence of phi; none unless grain_diameter > 0
+  NonlocalFluidity nonlocal;        // nonlocal granular fluidity; none unless grain_diameter > 0
 };
 
 // A material without softening (the residual values equal the initial ones). Validated.
@@ -46,6 +48,10 @@ MohrCoulomb with_softening(MohrCoulomb model, double residual_cohesion, double r
 
 // The same material with the friction of the mu(I) rheology. Validated.
 MohrCoulomb with_inertial_friction(MohrCoulomb model, const InertialFriction& inertial);
+
+// The same material flowing by the nonlocal granular fluidity (nonlocal_fluidity.hpp) where it is
+// confined and within its tension cut-off. Validated: phi > 0 and no mu(I) friction beside it.
+MohrCoulomb with_nonlocal_fluidity(MohrCoulomb model, const NonlocalFluidity& nonlocal);
 
 // Throws std::invalid_argument naming the parameter unless E > 0, -1 < nu < 0.5, c >= 0,
 // 0 <= phi < pi/2, 0 <= psi <= phi, (1 + 2 nu) sin(psi) < 1 - 2 nu, c > 0 or phi > 0 (initial and
@@ -70,6 +76,17 @@ StrengthAt strength_at(const MohrCoulomb& model, double eps_p);
 
 // Whether phi depends on the rate of shear (a grain diameter is given).
 inline bool rate_dependent(const MohrCoulomb& model) { return model.inertial.grain_diameter > 0.0; }
+
+// Whether the material flows by the nonlocal fluidity (a nonlocal grain diameter is given).
+inline bool nonlocal(const MohrCoulomb& model) { return model.nonlocal.grain_diameter > 0.0; }
+
+// The step's update with the nonlocal fluidity: the fluidity's return (fluidity_return) at the
+// strength of state.eps_p, or the Mohr-Coulomb update (the return to the cut-off and its apex) where
+// the elastic trial is not confined or that return still lies beyond the tension cut-off;
+// `correction` is g - g_loc from the grid, 1/s. A material without the fluidity gives update(), bit
+// for bit.
+MaterialState update_with_fluidity(const MohrCoulomb& model, double density, const MaterialState& state,
+                                   const Sym3& d_eps, double dt, double correction);
 
 // The material as a step sees it at the fraction I / (I0 + I): its initial and residual tan(phi)
 // raised by friction_rise times that fraction, the rest unchanged.

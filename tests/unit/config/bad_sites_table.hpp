@@ -38,6 +38,7 @@ inline const std::vector<BadSite> bad_site_table = {
     {"friction_missing", "friction_missing/materials/frictionless.toml", 2, "material.friction_angle_deg", "missing (required for model \"mohr_coulomb\")"},
     {"material_without_source", "material_without_source/materials/anonymous.toml", 2, "material.source", "missing (required)"},
     {"inertial_without_grain_diameter", "inertial_without_grain_diameter/materials/beads_no_diameter.toml", 10, "material.inertial.grain_diameter_mm", "missing (required when [material.inertial] is present)"},
+    {"nonlocal_beside_inertial", "nonlocal_beside_inertial/materials/beads_twice.toml", 13, "material.nonlocal", "give [material.nonlocal] or [material.inertial], not both"},
     {"softening_without_strain", "softening_without_strain/materials/softening_incomplete.toml", 10, "material.softening.plastic_strain", "missing (required when [material.softening] is present)"},
     {"zero_end_time.toml", "zero_end_time.toml", 6, "solver.end_time_s", "must be > 0 (got 0)"},
     {"quoted_boolean", "quoted_boolean/site.toml", 6, "solver.fbar", "expected true or false, got the string \"true\"; remove the quotes: fbar = true"},

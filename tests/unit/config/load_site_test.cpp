@@ -421,6 +421,17 @@ TEST(ConfigHash, KeyAddedLaterIsLeftOutAtItsEarlierBehaviour) {
   EXPECT_NE(load_site(minimal_site, {"material.inertial.grain_diameter_mm=1", "material.inertial.friction_rise=0.3"})
                 .config_hash,
             beads.config_hash);
+  // [material.nonlocal] the same way.
+  EXPECT_EQ(canonical_dump(site).find("material.nonlocal"), std::string::npos);
+  const SiteConfig fluid = load_site(minimal_site, {"material.nonlocal.grain_diameter_mm=10"});
+  EXPECT_NE(canonical_dump(fluid).find("materials[0].material.nonlocal.grain_diameter_mm = 0.01\n"), std::string::npos)
+      << canonical_dump(fluid);
+  EXPECT_EQ(canonical_dump(fluid).find("material.nonlocal.amplitude"), std::string::npos);
+  EXPECT_NE(fluid.config_hash, site.config_hash);
+  EXPECT_NE(fluid.config_hash, beads.config_hash);
+  EXPECT_NE(load_site(minimal_site, {"material.nonlocal.grain_diameter_mm=10", "material.nonlocal.amplitude=0.9"})
+                .config_hash,
+            fluid.config_hash);
 }
 
 // ---- ConfigError ----
