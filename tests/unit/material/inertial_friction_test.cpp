@@ -18,36 +18,24 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "unit/material/steady_shear.hpp"
 
 namespace runout {
 namespace {
 
-constexpr double degree = std::numbers::pi / 180.0;
-constexpr double E = 10e6;
-constexpr double nu = 0.3;
-constexpr double cohesion = 1.0;    // Pa, the step collapse's
-constexpr double density = 1500.0;  // kg/m3
-constexpr double phi = 30.0 * degree;
+using namespace steady_shear;
+
 // Glass beads (Jop, Forterre and Pouliquen 2006): mu_2 - mu_s = tan(32.76) - tan(20.9), I0 = 0.279.
 constexpr InertialFriction beads{1e-3, 0.26, 0.279};
-
-MohrCoulomb sand() { return make_mohr_coulomb(E, nu, cohesion, phi, 0.0, 0.0); }
 
 // tau / p0 in steady simple shear at rate gamma_dot under the mean pressure p0, by the steps of the core.
 double steady_shear_ratio(const ConstitutiveModel& model, double gamma_dot, double p0) {
   // 1e-3 of shear a step, 3000 steps: gamma = 3, a thousand times the elastic shear strain p0 / G
   // (2.6e-3 at p0 = 10 kPa) over which the stress settles.
-  const double dt = 1e-3 / gamma_dot;
-  MaterialState state{{-p0, -p0, 0.0, -p0}, 0.0};
-  double opening = 0.0;
-  for (int step = 0; step < 3000; ++step) {
-    const OpeningUpdate next = update_with_opening(model, density, state, opening, {0.0, 0.0, 0.5 * gamma_dot * dt, 0.0}, dt);
-    state = next.state;
-    opening = next.opening;
-  }
+  const MaterialState state = simple_shear(model, gamma_dot, p0, 3000);
   EXPECT_NEAR(state.sigma.trace(), -3.0 * p0, 1e-9 * p0);
   EXPECT_NEAR(state.sigma.xx, state.sigma.zz, 1e-9 * p0);
   return state.sigma.xz / p0;

@@ -16,23 +16,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "unit/material/steady_shear.hpp"
 
 namespace runout {
 namespace {
 
-constexpr double degree = std::numbers::pi / 180.0;
-constexpr double E = 10e6;
-constexpr double nu = 0.3;
-constexpr double cohesion = 1.0;    // Pa, the step collapse's
-constexpr double density = 1500.0;  // kg/m3
-constexpr double phi = 30.0 * degree;
+using namespace steady_shear;
+
 // Glass beads (Kamrin and Koval 2012): A = 0.48, b = 0.9377; d = 1 mm.
 constexpr NonlocalFluidity beads{1e-3, 0.48, 0.9377};
 
-MohrCoulomb sand() { return make_mohr_coulomb(E, nu, cohesion, phi, 0.0, 0.0); }
 MohrCoulomb fluid_sand() { return with_nonlocal_fluidity(sand(), beads); }
 
 double confinement(double p0) { return p0 + cohesion / std::tan(phi); }
@@ -42,15 +38,7 @@ double confinement(double p0) { return p0 + cohesion / std::tan(phi); }
 double steady_shear_ratio(const ConstitutiveModel& model, double gamma_dot, double p0, double correction) {
   // 1e-3 of shear a step, 4000 steps: gamma = 4, over a thousand times the elastic shear strain
   // p0 / G (2.6e-3 at p0 = 10 kPa) over which the stress settles.
-  const double dt = 1e-3 / gamma_dot;
-  MaterialState state{{-p0, -p0, 0.0, -p0}, 0.0};
-  double opening = 0.0;
-  for (int step = 0; step < 4000; ++step) {
-    const OpeningUpdate next =
-        update_with_opening(model, density, state, opening, {0.0, 0.0, 0.5 * gamma_dot * dt, 0.0}, dt, correction);
-    state = next.state;
-    opening = next.opening;
-  }
+  const MaterialState state = simple_shear(model, gamma_dot, p0, 4000, correction);
   EXPECT_NEAR(state.sigma.trace(), -3.0 * p0, 1e-9 * p0);
   EXPECT_NEAR(state.sigma.xx, state.sigma.zz, 1e-9 * p0);
   // The equivalent plastic strain is the plastic shear: all of gamma = 4 but the elastic p0 mu / G.
