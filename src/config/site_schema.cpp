@@ -453,13 +453,13 @@ std::vector<MaterialKey> make_material_keys() {
                                Presence::optional, "required with [material.nonlocal]"));
   keys.push_back(added_later(real<M>("material.nonlocal.amplitude", dimensionless, open_closed(0, 100),
                                      [](auto& m) -> auto& { return m.nonlocal_amplitude; },
-                                     "A, the nonlocal amplitude of xi = A d / sqrt(|mu - mu_s|). 0.48 for glass "
-                                     "beads (Kamrin and Koval 2012)."),
+                                     "A, the nonlocal amplitude of xi = A d / sqrt(|mu - mu_s|). 0.48 as Kamrin "
+                                     "and Koval (2012) fitted it to discrete simulations."),
                              0.48));
   keys.push_back(added_later(real<M>("material.nonlocal.local_slope", dimensionless, open_closed(0, 100),
                                      [](auto& m) -> auto& { return m.local_slope; },
-                                     "b, the slope of the local law mu = mu_s + b I. 0.9377 for glass beads (Kamrin "
-                                     "and Koval 2012)."),
+                                     "b, the slope of the local law mu = mu_s + b I. 0.9377 as Kamrin and Koval "
+                                     "(2012) fitted it to discrete simulations."),
                              0.9377));
   return keys;
 }

@@ -21,7 +21,10 @@
 namespace runout {
 namespace {
 
-config::SiteConfig peer_problem(config::ShapeFunction shape, bool rate_dependent) {
+// The sand's rheology: rate independent (the peer's), with mu(I) friction, or with the nonlocal fluidity.
+enum class Rheology { rate_independent, inertial, nonlocal };
+
+config::SiteConfig peer_problem(config::ShapeFunction shape, Rheology rheology) {
   config::SiteConfig site;
   site.name = "benchmark";
   site.step.height = 0.4;
@@ -42,17 +45,20 @@ config::SiteConfig peer_problem(config::ShapeFunction shape, bool rate_dependent
   sand.cohesion = 1.0;
   sand.friction_angle = 30.0 * M_PI / 180.0;
   sand.tension_cutoff = 1.0;
-  // Rate-dependent friction (mu(I)) for stress_update_rate_dependent alone: 1 mm glass beads.
-  sand.grain_diameter = rate_dependent ? 1e-3 : 0.0;
+  // Rate-dependent friction (mu(I)) for stress_update_rate_dependent alone: 1 mm glass beads; the
+  // nonlocal fluidity for stress_update_nonlocal alone: 10 mm grains (xi of 7 mm and more, some cells).
+  sand.grain_diameter = rheology == Rheology::inertial ? 1e-3 : 0.0;
+  sand.nonlocal_grain_diameter = rheology == Rheology::nonlocal ? 1e-2 : 0.0;
   site.materials = {sand};
   return site;
 }
 
 // One simulation per (shape, threads), released and moving.
-std::unique_ptr<core::Simulation> moving_simulation(const benchmark::State& state, bool rate_dependent = false) {
+std::unique_ptr<core::Simulation> moving_simulation(const benchmark::State& state,
+                                                    Rheology rheology = Rheology::rate_independent) {
   const auto shape = state.range(0) == 0 ? config::ShapeFunction::linear : config::ShapeFunction::bspline2;
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  auto simulation = std::make_unique<core::Simulation>(domain::build_scene(peer_problem(shape, rate_dependent)));
+  auto simulation = std::make_unique<core::Simulation>(domain::build_scene(peer_problem(shape, rheology)));
   simulation->form_initial_state();
   for (int k = 0; k < 200; ++k) simulation->step();
   return simulation;
@@ -64,11 +70,18 @@ void set_counters(benchmark::State& state, const core::Simulation& simulation) {
       static_cast<double>(simulation.points().size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
 
-void whole_step(benchmark::State& state) {
-  auto simulation = moving_simulation(state);
+void time_whole_step(benchmark::State& state, Rheology rheology) {
+  auto simulation = moving_simulation(state, rheology);
   for (auto _ : state) simulation->step();
   set_counters(state, *simulation);
 }
+
+void whole_step(benchmark::State& state) { time_whole_step(state, Rheology::rate_independent); }
+
+// The same with the nonlocal fluidity ([material.nonlocal], 10 mm grains): the grid solve (serial,
+// from the last step's field, as in a run), the points' samples and their returns. A whole step,
+// because the solve's work depends on how much the field changed since the last one.
+void whole_step_nonlocal(benchmark::State& state) { time_whole_step(state, Rheology::nonlocal); }
 
 void points_to_grid(benchmark::State& state) {
   auto simulation = moving_simulation(state);
@@ -102,8 +115,8 @@ void grid_to_points(benchmark::State& state) {
   set_counters(state, *simulation);
 }
 
-void time_stress_update(benchmark::State& state, bool rate_dependent) {
-  auto simulation = moving_simulation(state, rate_dependent);
+void time_stress_update(benchmark::State& state, Rheology rheology) {
+  auto simulation = moving_simulation(state, rheology);
   const double dt = simulation->time_step_estimate();
   simulation->bin_points(1);
   simulation->transfer_to_grid();
@@ -113,10 +126,11 @@ void time_stress_update(benchmark::State& state, bool rate_dependent) {
   set_counters(state, *simulation);
 }
 
-void stress_update(benchmark::State& state) { time_stress_update(state, false); }
+void stress_update(benchmark::State& state) { time_stress_update(state, Rheology::rate_independent); }
 
 // The same with the friction of [material.inertial] (1 mm beads): what an angle per point costs.
-void stress_update_rate_dependent(benchmark::State& state) { time_stress_update(state, true); }
+void stress_update_rate_dependent(benchmark::State& state) { time_stress_update(state, Rheology::inertial); }
+
 
 void shapes_and_threads(benchmark::internal::Benchmark* benchmark) {
   benchmark->ArgNames({"bspline2", "threads"});
@@ -132,6 +146,7 @@ BENCHMARK(grid_update)->Apply(shapes_and_threads);
 BENCHMARK(grid_to_points)->Apply(shapes_and_threads);
 BENCHMARK(stress_update)->Apply(shapes_and_threads);
 BENCHMARK(stress_update_rate_dependent)->Apply(shapes_and_threads);
+BENCHMARK(whole_step_nonlocal)->Apply(shapes_and_threads);
 
 }  // namespace
 }  // namespace runout

@@ -26,7 +26,7 @@ namespace {
 
 using namespace steady_shear;
 
-// Glass beads (Kamrin and Koval 2012): A = 0.48, b = 0.9377; d = 1 mm.
+// Kamrin and Koval's (2012) A = 0.48 and b = 0.9377; d = 1 mm.
 constexpr NonlocalFluidity beads{1e-3, 0.48, 0.9377};
 
 MohrCoulomb fluid_sand() { return with_nonlocal_fluidity(sand(), beads); }
