@@ -502,13 +502,10 @@ MaterialState update_with_fluidity(const MohrCoulomb& model, double density, con
   const Strength<double> strength = strength_of(model, state.eps_p);
   const StrengthAt at = strength_at(model, state.eps_p);
   const StressRatio ratio = stress_ratio(trial, at.cohesion, at.friction_angle);
-  if (!(ratio.confinement > 0.0)) return update(model, state, d_eps);
-  const MaterialState flowed = fluidity_return(model.nonlocal, density, shear_modulus(model), at.cohesion,
-                                               at.friction_angle, trial, state.eps_p, dt, correction);
-  // Beyond the cut-off even after the flow (the trial's shear alone can pass it, the flow takes that
-  // back): the Mohr-Coulomb return to the cut-off.
-  if (principal_stresses(flowed.sigma)[0] > strength.tension) return update(model, state, d_eps);
-  return flowed;
+  // Not confined, or a mean stress beyond the cut-off: the Mohr-Coulomb return to the cut-off and its apex.
+  if (!(ratio.confinement > 0.0) || trial.trace() / 3.0 > strength.tension) return update(model, state, d_eps);
+  return fluidity_return(model.nonlocal, density, shear_modulus(model), at.cohesion, at.friction_angle,
+                         strength.tension, trial, state.eps_p, dt, correction);
 }
 
 MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction) {

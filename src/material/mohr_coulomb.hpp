@@ -80,9 +80,9 @@ inline bool rate_dependent(const MohrCoulomb& model) { return model.inertial.gra
 // Whether the material flows by the nonlocal fluidity (a nonlocal grain diameter is given).
 inline bool nonlocal(const MohrCoulomb& model) { return model.nonlocal.grain_diameter > 0.0; }
 
-// The step's update with the nonlocal fluidity: the fluidity's return (fluidity_return) at the
-// strength of state.eps_p, or the Mohr-Coulomb update (the return to the cut-off and its apex) where
-// the elastic trial is not confined or that return still lies beyond the tension cut-off;
+// The step's update with the nonlocal fluidity: the fluidity's return (fluidity_return, within the
+// tension cut-off) at the strength of state.eps_p, or the Mohr-Coulomb update (the return to the
+// cut-off and its apex) where the elastic trial is not confined or its mean stress is beyond the cut-off;
 // `correction` is g - g_loc from the grid, 1/s. A material without the fluidity gives update(), bit
 // for bit.
 MaterialState update_with_fluidity(const MohrCoulomb& model, double density, const MaterialState& state,

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "material/parameter_check.hpp"
+#include "material/principal.hpp"
 
 namespace runout {
 
@@ -55,7 +56,8 @@ double inverse_square_length(const NonlocalFluidity& fluidity, const StressRatio
 }
 
 MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, double shear_modulus, double cohesion,
-                              double friction_angle, const Sym3& trial, double eps_p, double dt, double correction) {
+                              double friction_angle, double tension, const Sym3& trial, double eps_p, double dt,
+                              double correction) {
   const Deviator d = deviator_of(trial);
   const double P = confinement(d.mean, cohesion, friction_angle);
   const double mu_s = std::sin(friction_angle);
@@ -76,7 +78,12 @@ MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, 
     tau = (tau_tr + a * k * mu_s) / (1.0 + a * (k + c) / P);
   }
   tau = std::clamp(tau, 0.0, tau_tr);
-  const double scale = tau / tau_tr;
+  double scale = tau / tau_tr;
+  // The cut-off: the largest principal stress mean + scale s_1 at most t (s_1 > 0, the deviator's
+  // largest principal value, as its trace is 0). The caller has mean <= t.
+  const double s_1 = principal_stresses(d.s)[0];
+  if (d.mean + scale * s_1 > tension) scale = std::max(0.0, (tension - d.mean) / s_1);
+  tau = scale * tau_tr;
   const Sym3 sigma{d.mean + scale * d.s.xx, d.mean + scale * d.s.zz, scale * d.s.xz, d.mean + scale * d.s.yy};
   return {sigma, eps_p + (tau_tr - tau) / shear_modulus};
 }

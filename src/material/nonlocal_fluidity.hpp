@@ -46,10 +46,15 @@ double inverse_square_length(const NonlocalFluidity& fluidity, const StressRatio
 // The deviatoric update of a step dt at fluidity g = max(0, g_loc(mu_new) + correction), solved
 // exactly: from the elastic trial (shear tau_tr, deviator s_tr), tau_new + G dt gamma_dot_p(tau_new) =
 // tau_tr with gamma_dot_p = g mu (piecewise linear in tau_new), s_new = s_tr tau_new / tau_tr, the mean
-// stress unchanged (flow at constant volume). The equivalent plastic strain grows by (tau_tr - tau_new) / G.
-// `trial` is the elastic trial stress, `shear_modulus` G, Pa; cohesion and friction as for stress_ratio.
+// stress unchanged (flow at constant volume). Where that puts the largest principal stress beyond the
+// tension cut-off t, the deviator is scaled down further, along s_tr, until it is at t: the flow
+// there is as fast as it must be to keep the stress within the cut-off (in simple shear mu at most
+// 1 + t / P). The equivalent plastic strain grows by (tau_tr - tau_new) / G. `trial` is the elastic
+// trial stress, with its mean stress at most t; `shear_modulus` G and `tension` t in Pa; cohesion and
+// friction as for stress_ratio.
 MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, double shear_modulus, double cohesion,
-                              double friction_angle, const Sym3& trial, double eps_p, double dt, double correction);
+                              double friction_angle, double tension, const Sym3& trial, double eps_p, double dt,
+                              double correction);
 
 // Throws std::invalid_argument naming the parameter unless d >= 0, A > 0 and b > 0, all finite.
 void validate(const NonlocalFluidity& fluidity);

@@ -53,8 +53,7 @@ double rate_scale(double p0) {
 TEST(NonlocalFluidity, SteadySimpleShearFollowsTheLocalLawWithoutACorrection) {
   const ConstitutiveModel model = fluid_sand();
   // I from about 1e-3 to 0.4 (mu up to 0.86), two pressures. Not beyond: in simple shear
-  // sigma_1 = -p0 + tau, so mu > 1 would put it past the tension cut-off (c cot(phi), 1.7 Pa), where
-  // the Mohr-Coulomb return takes over (the next test).
+  // sigma_1 = -p0 + tau, so mu near 1 puts it at the tension cut-off (the test after next).
   for (const double p0 : {1e3, 1e4}) {
     for (const double gamma_dot : {1.0, 10.0, 100.0, 300.0}) {
       SCOPED_TRACE(testing::Message() << "p0 = " << p0 << " Pa, gamma_dot = " << gamma_dot << " 1/s");
@@ -80,6 +79,19 @@ TEST(NonlocalFluidity, ACorrectionMakesMaterialBelowTheStaticRatioCreepAndHoldsB
   EXPECT_NEAR(steady_shear_ratio(model, gamma_dot, p0, c), expected, 1e-9);
   EXPECT_GT(expected, std::sin(phi) + beads.local_slope * gamma_dot * beads.grain_diameter /
                                           std::sqrt(confinement(p0) / density));
+}
+
+TEST(NonlocalFluidity, AShearFasterThanTheLocalLawAllowsWithinTheCutOffIsHeldAtTheCutOff) {
+  // The local law would give mu = mu_s + b I = 1.65 at p0 = 1 kPa and 1000 1/s (I = 1.22): in simple
+  // shear sigma_1 = -p0 + tau beyond the cut-off t = min(0, c cot(phi)) = 0. The return holds the
+  // largest principal stress at t, so tau = p0 + t = p0: sigma_xz / P = p0 / (p0 + c cot(phi)).
+  // (The Mohr-Coulomb return would hold it at mu_s = 0.5: slower shear, more friction.)
+  const double p0 = 1e3;
+  EXPECT_NEAR(steady_shear_ratio(fluid_sand(), 1000.0, p0, 0.0), p0 / confinement(p0), 1e-9);
+  // Just below the cut-off the local law holds: mu = 0.95 at I = 0.48 (gamma_dot = 393 1/s).
+  const double inertial_number = 0.45 / beads.local_slope;
+  const double gamma_dot = inertial_number * std::sqrt(confinement(p0) / density) / beads.grain_diameter;
+  EXPECT_NEAR(steady_shear_ratio(fluid_sand(), gamma_dot, p0, 0.0), 0.95, 1e-9);
 }
 
 TEST(NonlocalFluidity, AMaterialWithoutItOrAStateInTensionGivesTheMohrCoulombUpdate) {
