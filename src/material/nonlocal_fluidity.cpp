@@ -67,11 +67,13 @@ MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, 
   // gamma_dot_p = max(0, k max(0, mu - mu_s) + c mu): continuous, piecewise linear in tau, and
   // increasing wherever it is positive, so tau + G dt gamma_dot_p(tau) = tau_tr has one root.
   const auto rate = [&](double tau) { return std::max(0.0, k * std::max(0.0, tau / P - mu_s) + c * tau / P); };
-  if (!(P > 0.0) || tau_tr <= 0.0 || rate(tau_tr) <= 0.0) return {trial, eps_p};
+  if (!(P > 0.0) || tau_tr <= 0.0) return {trial, eps_p};
   const double a = shear_modulus * dt;
   const double tau_s = mu_s * P;
   double tau = tau_tr;
-  if (tau_s + a * rate(tau_s) >= tau_tr) {
+  if (rate(tau_tr) <= 0.0) {
+    // No flow: the trial's deviator, within the cut-off below.
+  } else if (tau_s + a * rate(tau_s) >= tau_tr) {
     // Below mu_s: only the nonlocal part flows (c > 0 here, or the rate would be 0 at tau_tr).
     tau = tau_tr / (1.0 + a * c / P);
   } else {

@@ -94,6 +94,17 @@ TEST(NonlocalFluidity, AShearFasterThanTheLocalLawAllowsWithinTheCutOffIsHeldAtT
   EXPECT_NEAR(steady_shear_ratio(fluid_sand(), gamma_dot, p0, 0.0), 0.95, 1e-9);
 }
 
+TEST(NonlocalFluidity, AStateThatDoesNotFlowIsStillHeldWithinTheCutOff) {
+  // Barely confined (P = 2.2 Pa with c cot(phi) = 1.73 Pa, so the mean stress is -0.47 Pa) and below
+  // mu_s (tau / P = 0.41): no flow, but sigma_1 = mean + tau = -0.47 + 0.9 > t = 0 would pass the
+  // cut-off. The deviator is scaled to sigma_1 = t: tau = -mean exactly (the deviator is xz alone).
+  const double mean = cohesion / std::tan(phi) - 2.2;
+  const MaterialState state{{mean, mean, 0.9, mean}, 0.0};
+  const MaterialState held = update_with_fluidity(fluid_sand(), density, state, {}, 1e-5, 0.0);
+  EXPECT_NEAR(held.sigma.xz, -mean, 1e-12);
+  EXPECT_NEAR(held.sigma.trace(), 3.0 * mean, 1e-12);
+}
+
 TEST(NonlocalFluidity, AMaterialWithoutItOrAStateInTensionGivesTheMohrCoulombUpdate) {
   const MaterialState state{{-2e3, -1e3, 300.0, -1.5e3}, 0.01};
   const Sym3 d_eps{-2e-4, 1e-4, 3e-4, 0.0};
