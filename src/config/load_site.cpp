@@ -710,39 +710,34 @@ MaterialConfig load_material(const fs::path& file, const std::vector<Entry>& ove
   if (mohr_coulomb && !document.find("material.friction_angle_deg")) {
     throw missing(document, *schema::find_material_key("material.friction_angle_deg"), " for model \"mohr_coulomb\"");
   }
-  material.softening = document.has_table("material.softening");
-  const int softening_line = document.table_line("material.softening");
-  if (material.softening && !mohr_coulomb) {
-    throw ConfigError(file, softening_line, "material.softening",
-                      "softening needs model = \"mohr_coulomb\" (a linear elastic material does not yield)");
-  }
-  if (material.softening && !document.find("material.softening.plastic_strain")) {
-    throw missing(document, *schema::find_material_key("material.softening.plastic_strain"),
-                  " when [material.softening] is present");
-  }
-  const bool inertial = document.has_table("material.inertial");
-  if (inertial && !mohr_coulomb) {
-    throw ConfigError(file, document.table_line("material.inertial"), "material.inertial",
-                      "a rate-dependent friction needs model = \"mohr_coulomb\" (a linear elastic material has none)");
-  }
-  if (inertial && !document.find("material.inertial.grain_diameter_mm")) {
-    throw missing(document, *schema::find_material_key("material.inertial.grain_diameter_mm"),
-                  " when [material.inertial] is present");
-  }
-  const bool nonlocal = document.has_table("material.nonlocal");
-  if (nonlocal && !mohr_coulomb) {
-    throw ConfigError(file, document.table_line("material.nonlocal"), "material.nonlocal",
-                      "the nonlocal fluidity needs model = \"mohr_coulomb\" (a linear elastic material does not flow)");
-  }
-  if (nonlocal && inertial) {
+  // An optional table of a Mohr-Coulomb material: whether it is present; an error where the
+  // material is linear elastic (`elastic_has_none` says why) or the table lacks its required key.
+  const auto mohr_coulomb_table = [&](const std::string& table, const std::string& required_key,
+                                      const std::string& elastic_has_none) {
+    const bool present = document.has_table(table);
+    if (present && !mohr_coulomb) {
+      throw ConfigError(file, document.table_line(table), table, elastic_has_none);
+    }
+    if (present && !document.find(table + "." + required_key)) {
+      throw missing(document, *schema::find_material_key(table + "." + required_key),
+                    " when [" + table + "] is present");
+    }
+    return present;
+  };
+  material.softening = mohr_coulomb_table(
+      "material.softening", "plastic_strain",
+      "softening needs model = \"mohr_coulomb\" (a linear elastic material does not yield)");
+  const bool inertial = mohr_coulomb_table(
+      "material.inertial", "grain_diameter_mm",
+      "a rate-dependent friction needs model = \"mohr_coulomb\" (a linear elastic material has none)");
+  // Checked before its grain diameter: a material given both rate dependences hears of that first.
+  if (document.has_table("material.nonlocal") && inertial) {
     throw ConfigError(file, document.table_line("material.nonlocal"), "material.nonlocal",
                       "give [material.nonlocal] or [material.inertial], not both: the nonlocal fluidity has its own "
                       "rate dependence (mu = mu_s + b I)");
   }
-  if (nonlocal && !document.find("material.nonlocal.grain_diameter_mm")) {
-    throw missing(document, *schema::find_material_key("material.nonlocal.grain_diameter_mm"),
-                  " when [material.nonlocal] is present");
-  }
+  mohr_coulomb_table("material.nonlocal", "grain_diameter_mm",
+                     "the nonlocal fluidity needs model = \"mohr_coulomb\" (a linear elastic material does not flow)");
   // Residual values not given are the initial ones: that parameter does not soften. Without the
   // table nothing softens, and the residual values equal the initial ones.
   if (!material.softening || !document.find("material.softening.residual_friction_angle_deg")) {

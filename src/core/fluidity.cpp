@@ -124,15 +124,14 @@ void FluidityField::solve(const std::vector<Vec2>& x, const std::vector<Fluidity
   iterations_ = 0;
   largest_ = 0.0;
   ++solves_;
-  if (i_max < 0) {
-    bx_ = bz_ = 0;
-    return;
-  }
-  i0_ = i_min;
-  j0_ = j_min;
-  bx_ = i_max - i_min + 1;
-  bz_ = j_max - j_min + 1;
-  const auto n_box = static_cast<std::size_t>(bx_) * static_cast<std::size_t>(bz_);
+  if (i_max < 0) return;
+  // The lattice of this solve: the box's nodes, (i0 + k % bx, j0 + k / bx) on the grid for box node k.
+  const int i0 = i_min, j0 = j_min, bx = i_max - i_min + 1, bz = j_max - j_min + 1;
+  const auto n_box = static_cast<std::size_t>(bx) * static_cast<std::size_t>(bz);
+  const auto grid_node = [&](std::size_t k) {
+    return static_cast<std::size_t>(i0 + static_cast<int>(k % bx)) +
+           static_cast<std::size_t>(j0 + static_cast<int>(k / bx)) * static_cast<std::size_t>(nx_);
+  };
   weight_.assign(n_box, 0.0);
   local_.assign(n_box, 0.0);
   screening_.assign(n_box, 0.0);
@@ -142,8 +141,8 @@ void FluidityField::solve(const std::vector<Vec2>& x, const std::vector<Fluidity
     const auto [i, j] = cell_of(position);
     const Vec2 local = (position - geometry_.origin) / h - Vec2(i, j);
     const double fx = std::clamp(local.x(), 0.0, 1.0), fz = std::clamp(local.y(), 0.0, 1.0);
-    const int k = (i - i0_) + bx_ * (j - j0_);
-    return Corners{{k, k + 1, k + bx_, k + bx_ + 1},
+    const int k = (i - i0) + bx * (j - j0);
+    return Corners{{k, k + 1, k + bx, k + bx + 1},
                    {(1.0 - fx) * (1.0 - fz), fx * (1.0 - fz), (1.0 - fx) * fz, fx * fz}};
   };
   for (std::size_t p = 0; p < n_points; ++p) {
@@ -163,20 +162,18 @@ void FluidityField::solve(const std::vector<Vec2>& x, const std::vector<Fluidity
     active_[k] = 1;
     local_[k] /= weight_[k];
     screening_[k] /= weight_[k];
-    const std::size_t node = static_cast<std::size_t>(i0_ + static_cast<int>(k % bx_)) +
-                             static_cast<std::size_t>(j0_ + static_cast<int>(k / bx_)) * nx_;
+    const std::size_t node = grid_node(k);
     // From the last step's field where the node took part then, else from the local fluidity.
     box_g_[k] = solved_at_[node] == solves_ - 1 ? field_[node] : local_[k];
   }
-  const int max_iterations = 20 * (bx_ + bz_) + 1000;
-  iterations_ = solve_screened_poisson(bx_, bz_, h, active_, screening_, local_, box_g_, tolerance, max_iterations);
+  const int max_iterations = 20 * (bx + bz) + 1000;
+  iterations_ = solve_screened_poisson(bx, bz, h, active_, screening_, local_, box_g_, tolerance, max_iterations);
   if (iterations_ < 0) {
     throw std::runtime_error("the nonlocal fluidity's solve did not converge in " + std::to_string(max_iterations) +
                              " iterations (a defect: please report it with the run's checkpoint.h5)");
   }
   for (std::size_t k = 0; k < n_box; ++k) {
-    const std::size_t node = static_cast<std::size_t>(i0_ + static_cast<int>(k % bx_)) +
-                             static_cast<std::size_t>(j0_ + static_cast<int>(k / bx_)) * nx_;
+    const std::size_t node = grid_node(k);
     field_[node] = box_g_[k];
     if (active_[k]) solved_at_[node] = solves_;
     largest_ = std::max(largest_, box_g_[k]);

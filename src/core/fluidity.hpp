@@ -58,8 +58,7 @@ class FluidityField {
   std::vector<double> field_;       // g on every node, as the last solve that held it left it
   std::vector<long> solved_at_;     // the solve that last held each node (-1: none)
   long solves_ = 0;
-  // The lattice of the last solve: the nodes the points reached, and its arrays.
-  int i0_ = 0, j0_ = 0, bx_ = 0, bz_ = 0;
+  // The arrays of a solve over the box of nodes the points reach, kept for their memory.
   std::vector<double> weight_, local_, screening_, box_g_;
   std::vector<std::uint8_t> active_;
   int iterations_ = 0;

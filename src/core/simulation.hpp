@@ -166,6 +166,7 @@ class Simulation {
   int fbar_cell(const Vec2& x) const;
   Mat2 deformation_increment(std::size_t p, double dt) const;
   void check_new_state(double dt, const StepSums& sums) const;
+  void solve_fluidity();  // this step's fluidity_correction_ (update_stress, where fluidity_ is held)
   void commit_new_state(double dt);
   void split_points();
   void mark_release();
@@ -213,7 +214,6 @@ class Simulation {
   std::optional<FluidityField> fluidity_;
   std::vector<FluiditySample> fluidity_samples_;
   std::vector<double> fluidity_correction_;
-  void solve_fluidity();
 };
 
 }  // namespace runout::core

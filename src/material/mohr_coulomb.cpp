@@ -499,13 +499,11 @@ MaterialState update_with_fluidity(const MohrCoulomb& model, double density, con
   if (!nonlocal(model)) return update(model, state, d_eps);
   const Elasticity el = elasticity_of(model);
   const Sym3 trial = trial_stress(el, state.sigma, d_eps);
-  const Strength<double> strength = strength_of(model, state.eps_p);
   const StrengthAt at = strength_at(model, state.eps_p);
-  const StressRatio ratio = stress_ratio(trial, at.cohesion, at.friction_angle);
-  // Not confined, or a mean stress beyond the cut-off: the Mohr-Coulomb return to the cut-off and its apex.
-  if (!(ratio.confinement > 0.0) || trial.trace() / 3.0 > strength.tension) return update(model, state, d_eps);
-  return fluidity_return(model.nonlocal, density, shear_modulus(model), at.cohesion, at.friction_angle,
-                         strength.tension, trial, state.eps_p, dt, correction);
+  const std::optional<MaterialState> flowed =
+      fluidity_return(model.nonlocal, density, shear_modulus(model), at.cohesion, at.friction_angle,
+                      strength_of(model, state.eps_p).tension, trial, state.eps_p, dt, correction);
+  return flowed ? *flowed : update(model, state, d_eps);
 }
 
 MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction) {

@@ -55,11 +55,12 @@ double inverse_square_length(const NonlocalFluidity& fluidity, const StressRatio
   return std::max(std::abs(ratio.mu - ratio.static_mu), 0.01) / (length * length);
 }
 
-MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, double shear_modulus, double cohesion,
-                              double friction_angle, double tension, const Sym3& trial, double eps_p, double dt,
-                              double correction) {
+std::optional<MaterialState> fluidity_return(const NonlocalFluidity& fluidity, double density, double shear_modulus,
+                                             double cohesion, double friction_angle, double tension, const Sym3& trial,
+                                             double eps_p, double dt, double correction) {
   const Deviator d = deviator_of(trial);
   const double P = confinement(d.mean, cohesion, friction_angle);
+  if (!(P > 0.0) || d.mean > tension) return std::nullopt;
   const double mu_s = std::sin(friction_angle);
   const double k = local_rate_scale(fluidity, P, density);
   const double c = correction;
@@ -67,7 +68,7 @@ MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, 
   // gamma_dot_p = max(0, k max(0, mu - mu_s) + c mu): continuous, piecewise linear in tau, and
   // increasing wherever it is positive, so tau + G dt gamma_dot_p(tau) = tau_tr has one root.
   const auto rate = [&](double tau) { return std::max(0.0, k * std::max(0.0, tau / P - mu_s) + c * tau / P); };
-  if (!(P > 0.0) || tau_tr <= 0.0) return {trial, eps_p};
+  if (tau_tr <= 0.0) return MaterialState{trial, eps_p};
   const double a = shear_modulus * dt;
   const double tau_s = mu_s * P;
   double tau = tau_tr;
@@ -82,12 +83,12 @@ MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, 
   tau = std::clamp(tau, 0.0, tau_tr);
   double scale = tau / tau_tr;
   // The cut-off: the largest principal stress mean + scale s_1 at most t (s_1 > 0, the deviator's
-  // largest principal value, as its trace is 0). The caller has mean <= t.
+  // largest principal value, as its trace is 0; mean <= t above).
   const double s_1 = principal_stresses(d.s)[0];
   if (d.mean + scale * s_1 > tension) scale = std::max(0.0, (tension - d.mean) / s_1);
   tau = scale * tau_tr;
   const Sym3 sigma{d.mean + scale * d.s.xx, d.mean + scale * d.s.zz, scale * d.s.xz, d.mean + scale * d.s.yy};
-  return {sigma, eps_p + (tau_tr - tau) / shear_modulus};
+  return MaterialState{sigma, eps_p + (tau_tr - tau) / shear_modulus};
 }
 
 void validate(const NonlocalFluidity& fluidity) {

@@ -15,6 +15,8 @@
 #include "material/material_state.hpp"
 #include "material/tensor.hpp"
 
+#include <optional>
+
 namespace runout {
 
 struct NonlocalFluidity {
@@ -50,11 +52,12 @@ double inverse_square_length(const NonlocalFluidity& fluidity, const StressRatio
 // tension cut-off t, the deviator is scaled down further, along s_tr, until it is at t: the flow
 // there is as fast as it must be to keep the stress within the cut-off (in simple shear mu at most
 // 1 + t / P). The equivalent plastic strain grows by (tau_tr - tau_new) / G. `trial` is the elastic
-// trial stress, with its mean stress at most t; `shear_modulus` G and `tension` t in Pa; cohesion and
-// friction as for stress_ratio.
-MaterialState fluidity_return(const NonlocalFluidity& fluidity, double density, double shear_modulus, double cohesion,
-                              double friction_angle, double tension, const Sym3& trial, double eps_p, double dt,
-                              double correction);
+// trial stress; `shear_modulus` G and `tension` t in Pa; cohesion and friction as for stress_ratio.
+// None where the trial is not confined (P <= 0) or its mean stress is beyond t: no deviator keeps it
+// within the cut-off, and the Mohr-Coulomb return (to the cut-off and its apex) takes the step.
+std::optional<MaterialState> fluidity_return(const NonlocalFluidity& fluidity, double density, double shear_modulus,
+                                             double cohesion, double friction_angle, double tension, const Sym3& trial,
+                                             double eps_p, double dt, double correction);
 
 // Throws std::invalid_argument naming the parameter unless d >= 0, A > 0 and b > 0, all finite.
 void validate(const NonlocalFluidity& fluidity);
