@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -24,25 +25,26 @@ int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std
                            std::vector<double>& g, double tolerance, int max_iterations) {
   const auto n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(nz);
   const double h2 = spacing * spacing;
+  // Each active node's active neighbours, once: bit 0 the node at k - 1, bit 1 k + 1, bit 2 k - nx,
+  // bit 3 k + nx. The products below visit them in that order.
+  std::vector<std::uint8_t> linked(n, 0);
+  for (int j = 0; j < nz; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nx);
+      if (!active[k]) continue;
+      linked[k] = static_cast<std::uint8_t>((i > 0 && active[k - 1] ? 1 : 0) | (i + 1 < nx && active[k + 1] ? 2 : 0) |
+                                            (j > 0 && active[k - nx] ? 4 : 0) | (j + 1 < nz && active[k + nx] ? 8 : 0));
+    }
+  }
   // The system times h^2: diagonal (active neighbours + h^2 s), off-diagonal -1 for each active neighbour.
   std::vector<double> diagonal(n, 1.0), b(n, 0.0);
-  const auto neighbours = [&](std::size_t k, auto&& visit) {
-    const int i = static_cast<int>(k % static_cast<std::size_t>(nx));
-    const int j = static_cast<int>(k / static_cast<std::size_t>(nx));
-    if (i > 0 && active[k - 1]) visit(k - 1);
-    if (i + 1 < nx && active[k + 1]) visit(k + 1);
-    if (j > 0 && active[k - nx]) visit(k - nx);
-    if (j + 1 < nz && active[k + nx]) visit(k + nx);
-  };
   double b_norm = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!active[k]) {
       g[k] = 0.0;
       continue;
     }
-    int count = 0;
-    neighbours(k, [&](std::size_t) { ++count; });
-    diagonal[k] = count + h2 * screening[k];
+    diagonal[k] = std::popcount(linked[k]) + h2 * screening[k];
     b[k] = h2 * screening[k] * source[k];
     b_norm += b[k] * b[k];
   }
@@ -51,14 +53,19 @@ int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std
     std::fill(g.begin(), g.end(), 0.0);
     return 0;
   }
+  const std::size_t row = static_cast<std::size_t>(nx);
   const auto apply = [&](const std::vector<double>& u, std::vector<double>& out) {
     for (std::size_t k = 0; k < n; ++k) {
       if (!active[k]) {
         out[k] = 0.0;
         continue;
       }
+      const std::uint8_t links = linked[k];
       double sum = diagonal[k] * u[k];
-      neighbours(k, [&](std::size_t m) { sum -= u[m]; });
+      if (links & 1) sum -= u[k - 1];
+      if (links & 2) sum -= u[k + 1];
+      if (links & 4) sum -= u[k - row];
+      if (links & 8) sum -= u[k + row];
       out[k] = sum;
     }
   };

@@ -1,5 +1,6 @@
 #include "material/mohr_coulomb.hpp"
 
+#include "material/angle_memo.hpp"
 #include "material/dual.hpp"
 #include "material/linear_elastic.hpp"
 #include "material/parameter_check.hpp"
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -37,35 +37,11 @@ Elasticity elasticity_of(const MohrCoulomb& m) {
   return {two_g * m.poisson_ratio / (1.0 - 2.0 * m.poisson_ratio), two_g};  // lambda = 2G nu / (1 - 2 nu)
 }
 
-// sin and cos of a material's own angle, remembered per thread. A run has a handful of
-// materials whose angles come round at every call, and sin/cos is a third of the cost of an
-// elastic update otherwise. Only the initial and residual angles go in (angles inside the
-// softening range vary from point to point and would only evict them); the values are exactly
-// std::sin and std::cos, so results do not depend on the memo.
-struct SineCosine {
-  double sine;
-  double cosine;
-};
-
-SineCosine material_angle_sine_cosine(double angle) {
-  struct Entry {
-    double angle;
-    SineCosine value;
-  };
-  constexpr int n_entries = 8;
-  thread_local std::array<Entry, n_entries> memo = [] {
-    std::array<Entry, n_entries> empty{};
-    for (Entry& entry : empty) entry.angle = std::numeric_limits<double>::quiet_NaN();  // matches nothing
-    return empty;
-  }();
-  thread_local int next_slot = 0;
-  for (const Entry& entry : memo) {
-    if (entry.angle == angle) return entry.value;
-  }
-  const SineCosine value{std::sin(angle), std::cos(angle)};
-  memo[next_slot] = {angle, value};
-  next_slot = (next_slot + 1) % n_entries;
-  return value;
+// sin and cos of a material's own angle (detail::AngleMemo). Only the initial and residual angles
+// go in: angles inside the softening range vary from point to point and would only evict them.
+detail::AngleFunctions material_angle_functions(double angle) {
+  thread_local detail::AngleMemo memo;
+  return memo(angle);
 }
 
 bool softens(const MohrCoulomb& m) { return m.softening_plastic_strain > 0.0; }
@@ -101,10 +77,10 @@ Strength<Scalar> strength_of(const MohrCoulomb& m, const Scalar& eps_p) {
   Scalar cos_phi;
   if constexpr (std::is_same_v<Scalar, double>) {
     if (fraction == 0.0 || fraction == 1.0) {
-      const SineCosine friction = material_angle_sine_cosine(phi);
+      const detail::AngleFunctions friction = material_angle_functions(phi);
       s.sin_phi = friction.sine;
       cos_phi = friction.cosine;
-      s.sin_psi = psi_zero ? 0.0 : material_angle_sine_cosine(psi).sine;
+      s.sin_psi = psi_zero ? 0.0 : material_angle_functions(psi).sine;
     } else {
       sine_and_cosine(phi, s.sin_phi, cos_phi);
       s.sin_psi = psi_zero ? 0.0 : sin(psi);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "material/angle_memo.hpp"
 #include "material/parameter_check.hpp"
 #include "material/principal.hpp"
 
@@ -24,8 +25,15 @@ Deviator deviator_of(const Sym3& sigma) {
   return d;
 }
 
-double confinement(double mean, double cohesion, double friction_angle) {
-  return -mean + cohesion / std::tan(friction_angle);
+// sin and tan of the friction angle (detail::AngleMemo): a material's angle comes round at every
+// point, unless it softens.
+detail::AngleFunctions friction_functions(double friction_angle) {
+  thread_local detail::AngleMemo memo;
+  return memo(friction_angle);
+}
+
+double confinement(double mean, double cohesion, const detail::AngleFunctions& friction) {
+  return -mean + cohesion / friction.tangent;
 }
 
 // sqrt(P / (rho d^2)) / b: the local fluidity's scale, g_loc = k (mu - mu_s) / mu; 1/s.
@@ -39,8 +47,9 @@ StressRatio stress_ratio(const Sym3& sigma, double cohesion, double friction_ang
   const Deviator d = deviator_of(sigma);
   StressRatio ratio;
   ratio.shear = d.shear;
-  ratio.confinement = confinement(d.mean, cohesion, friction_angle);
-  ratio.static_mu = std::sin(friction_angle);
+  const detail::AngleFunctions friction = friction_functions(friction_angle);
+  ratio.confinement = confinement(d.mean, cohesion, friction);
+  ratio.static_mu = friction.sine;
   ratio.mu = ratio.confinement > 0.0 ? d.shear / ratio.confinement : 0.0;
   return ratio;
 }
@@ -59,9 +68,10 @@ std::optional<MaterialState> fluidity_return(const NonlocalFluidity& fluidity, d
                                              double cohesion, double friction_angle, double tension, const Sym3& trial,
                                              double eps_p, double dt, double correction) {
   const Deviator d = deviator_of(trial);
-  const double P = confinement(d.mean, cohesion, friction_angle);
+  const detail::AngleFunctions friction = friction_functions(friction_angle);
+  const double P = confinement(d.mean, cohesion, friction);
   if (!(P > 0.0) || d.mean > tension) return std::nullopt;
-  const double mu_s = std::sin(friction_angle);
+  const double mu_s = friction.sine;
   const double k = local_rate_scale(fluidity, P, density);
   const double c = correction;
   const double tau_tr = d.shear;
