@@ -378,8 +378,9 @@ def richardson(hs, fs):
 
 
 def finest_change(values):
-    """|change| between the two finest sizes, against the finer (the convergence check's measure)."""
-    return abs(values[-1] - values[-2]) / abs(values[-1])
+    """Change between the two finest sizes, against the finer, signed (+: the finer is larger); the
+    convergence check takes its size."""
+    return (values[-1] - values[-2]) / abs(values[-1])
 
 
 def convergence(study, out, checks):
@@ -438,7 +439,7 @@ def convergence(study, out, checks):
                 held = any(bounded(r) for r in rows[-2:])
                 checks.append((title, f"dL change between the two finest sizes, a = {label[1:]} (h = {fmt(hs[-2])}, {fmt(hs[-1])} m)",
                                pct(change) + (HELD if held else ""), "< 3 %",
-                               change < 0.03 and len(fs) >= 4 and not held))
+                               abs(change) < 0.03 and len(fs) >= 4 and not held))
                 bulk_change = finest_change(bulk)
                 checks.append((title, f"99 %-mass front - L_ini, change between the two finest sizes, a = {label[1:]}",
                                pct(bulk_change), "(reported)", None))

@@ -215,5 +215,46 @@ TEST(ValidationReport, OptionsTableSaysWhereGravitysWorkWent) {
   EXPECT_EQ(shares["0.0125"], "-");
 }
 
+// The convergence check of the report (docs/validation.md, "Checks"): the change of dL between the
+// two finest sizes over the finer, passing when its size is below 3 %, and printed with its sign, so
+// that a runout that falls at the last halving does not read as one that rises. Hand-made series:
+// a = 3.2 falls from 0.90 to 0.89 m, -1/0.89 = -1.1 %, and passes; a = 10 rises from 1.05 to 1.10 m,
+// +0.05/1.10 = +4.5 %, and fails. The 99 %-mass fronts (beyond L_ini = 0.1875 and 0.1 m) change by
+// (0.70 - 0.72)/0.70 = -2.9 % and (0.95 - 0.90)/0.95 = +5.3 %.
+TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSign) {
+  if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
+  ScratchFolder scratch("validation_report_convergence");
+  std::string text =
+      "case,group,label,status,delta_L_m,front_mass99_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,volume_relative_change,"
+      "cell_size_m,n_points,n_steps,cpu_time_s,wall_time_s,reached_domain_end\n";
+  const double sizes[] = {0.025, 0.0125, 0.00625, 0.003125};
+  const double runout_32[] = {0.70, 0.85, 0.90, 0.89}, bulk_32[] = {0.60, 0.68, 0.72, 0.70};
+  const double runout_10[] = {0.95, 1.00, 1.05, 1.10}, bulk_10[] = {0.80, 0.85, 0.90, 0.95};
+  for (int k = 0; k < 4; ++k) {
+    const std::string n = std::to_string(k + 1), h = std::to_string(sizes[k]);
+    text += "convergence_a3.2_" + n + ",convergence,a3.2_" + n + ",finished," + std::to_string(runout_32[k]) + "," +
+            std::to_string(bulk_32[k] + 0.1875) + ",0.25,0.8,0.1875,0.247,0.001," + h + ",1000,1000,1,1,false\n";
+    text += "convergence_a10_" + n + ",convergence,a10_" + n + ",finished," + std::to_string(runout_10[k]) + "," +
+            std::to_string(bulk_10[k] + 0.1) + ",0.2,1.0,0.1,0.319,0.002," + h + ",1000,1000,1,1,false\n";
+  }
+  write_whole_file(scratch / "cases.csv", text);
+  const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
+  std::ifstream in(scratch / "report" / "validation.md");
+  std::map<std::string, std::string> checks;  // measured and passes, by the check's text
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| Coulomb base |", 0) != 0 || line.find("two finest sizes") == std::string::npos) continue;
+    std::vector<std::string> cells;
+    for (std::size_t at = 1, next; (next = line.find(" |", at)) != std::string::npos; at = next + 2)
+      cells.push_back(line.substr(at + 1, next - at - 1));
+    ASSERT_EQ(cells.size(), 5u) << line;
+    checks[cells[1].substr(0, cells[1].find(" (h ="))] = cells[2] + " / " + cells[4];
+  }
+  EXPECT_EQ(checks["dL change between the two finest sizes, a = 3.2"], "-1.1 % / yes");
+  EXPECT_EQ(checks["dL change between the two finest sizes, a = 10"], "+4.5 % / **no**");
+  EXPECT_EQ(checks["99 %-mass front - L_ini, change between the two finest sizes, a = 3.2"], "-2.9 % / -");
+  EXPECT_EQ(checks["99 %-mass front - L_ini, change between the two finest sizes, a = 10"], "+5.3 % / -");
+}
+
 }  // namespace
 }  // namespace runout::app
