@@ -371,7 +371,7 @@ toml::value override_value(const std::string& text, ValueType type) {
   const bool quoted_text = text.size() >= 2 && ((text.front() == '"' && text.back() == '"') ||
                                                 (text.front() == '\'' && text.back() == '\''));
   if (type == ValueType::string && !quoted_text) return toml::value(text);
-  if (line_of_deep_nesting(text) > 0) return toml::value(text);  // stays text: see deepest_nesting
+  if (line_of_deep_nesting(text) > 0) return toml::value(text);  // stays text: see toml_file.cpp, deepest_nesting
   try {
     std::istringstream in("value = " + text);
     const toml::value root = toml::parse(in, override_source.string());

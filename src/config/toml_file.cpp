@@ -149,7 +149,6 @@ std::string clean_toml_message(const std::string& what) {
 // mistake; deeper nesting is refused before toml11 sees it.
 constexpr int deepest_nesting = 32;
 
-
 }  // namespace
 
 // The line (1-based) where the text first nests deeper than deepest_nesting, outside strings and
