@@ -350,7 +350,7 @@ def richardson(hs, fs):
     """Observed order p and extrapolated value f* from the three finest sizes, f(h) = f* + C h^p
     solved exactly for unequal ratios (the sizes are rounded so that L_ini is a whole number of
     cells) by bisection on p in [0.05, 8]. None when the differences change sign, do not
-    shrink, or shrink at an order below 0.5: not in the asymptotic range."""
+    shrink, or shrink at an order below 0.5 or above 3: not in the asymptotic range."""
     if len(fs) < 3:
         return None, None
     (h1, h2, h3), (f1, f2, f3) = hs[-3:], fs[-3:]
@@ -369,9 +369,11 @@ def richardson(hs, fs):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if ratio(mid) < target else (lo, mid)
     p = 0.5 * (lo + hi)
-    if p < 0.5:
+    if p < 0.5 or p > 3.0:
         # Far below the scheme's order (1-2): the differences barely shrink, and extrapolating
-        # would multiply the last one by 1 / (2^p - 1), > 2.4; not in the asymptotic range.
+        # would multiply the last one by 1 / (2^p - 1), > 2.4; not in the asymptotic range. Far
+        # above it: the last difference is small by chance (a series that levels off), not a rate
+        # the scheme has; the errors against such an extrapolation would say nothing.
         return None, None
     c = d23 / (h2 ** p - h3 ** p)
     return p, f3 - c * h3 ** p

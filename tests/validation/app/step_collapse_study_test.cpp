@@ -220,7 +220,11 @@ TEST(ValidationReport, OptionsTableSaysWhereGravitysWorkWent) {
 // that a runout that falls at the last halving does not read as one that rises. Hand-made series:
 // a = 3.2 falls from 0.90 to 0.89 m, -1/0.89 = -1.1 %, and passes; a = 10 rises from 1.05 to 1.10 m,
 // +0.05/1.10 = +4.5 %, and fails. The 99 %-mass fronts (beyond L_ini = 0.1875 and 0.1 m) change by
-// (0.70 - 0.72)/0.70 = -2.9 % and (0.95 - 0.90)/0.95 = +5.3 %.
+// (0.70 - 0.72)/0.70 = -2.9 % and (0.95 - 0.90)/0.95 = +5.3 %. The observed order from the three
+// finest sizes, halving exactly: C2009's weak layer at a = 3.2, 0.80, 0.90, 0.95, 0.975 m, has
+// differences 0.05 and 0.025, order log2(2) = 1 and extrapolated 0.975 + 0.025 = 1.000 m; at a = 10,
+// 0.80, 0.90, 0.932, 0.933 m, differences 0.032 and 0.001, order log2(32) = 5: above what the scheme
+// can have (3), so not in the asymptotic range.
 TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSign) {
   if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
   ScratchFolder scratch("validation_report_convergence");
@@ -236,13 +240,22 @@ TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSig
             std::to_string(bulk_32[k] + 0.1875) + ",0.25,0.8,0.1875,0.247,0.001," + h + ",1000,1000,1,1,false\n";
     text += "convergence_a10_" + n + ",convergence,a10_" + n + ",finished," + std::to_string(runout_10[k]) + "," +
             std::to_string(bulk_10[k] + 0.1) + ",0.2,1.0,0.1,0.319,0.002," + h + ",1000,1000,1,1,false\n";
+    const double first_order[] = {0.80, 0.90, 0.95, 0.975}, fifth_order[] = {0.80, 0.90, 0.932, 0.933};
+    text += "convergence_weak_layer_a3.2_" + n + ",convergence_weak_layer,a3.2_" + n + ",finished," +
+            std::to_string(first_order[k]) + ",0.9,0.25,0.8,0.1875,0.247,0.001," + h + ",1000,1000,1,1,false\n";
+    text += "convergence_weak_layer_a10_" + n + ",convergence_weak_layer,a10_" + n + ",finished," +
+            std::to_string(fifth_order[k]) + ",0.9,0.2,1.0,0.1,0.319,0.002," + h + ",1000,1000,1,1,false\n";
   }
   write_whole_file(scratch / "cases.csv", text);
   const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
   ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
   std::ifstream in(scratch / "report" / "validation.md");
   std::map<std::string, std::string> checks;  // measured and passes, by the check's text
+  std::map<std::string, std::string> orders;   // the series' line of observed orders, by its start
   for (std::string line; std::getline(in, line);) {
+    for (const char* series : {"C2009's weak layer, a = 3.2: ", "C2009's weak layer, a = 10: "}) {
+      if (line.rfind(series, 0) == 0) orders[series] = line.substr(std::string(series).size());
+    }
     if (line.rfind("| Coulomb base |", 0) != 0 || line.find("two finest sizes") == std::string::npos) continue;
     std::vector<std::string> cells;
     for (std::size_t at = 1, next; (next = line.find(" |", at)) != std::string::npos; at = next + 2)
@@ -254,6 +267,10 @@ TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSig
   EXPECT_EQ(checks["dL change between the two finest sizes, a = 10"], "+4.5 % / **no**");
   EXPECT_EQ(checks["99 %-mass front - L_ini, change between the two finest sizes, a = 3.2"], "-2.9 % / -");
   EXPECT_EQ(checks["99 %-mass front - L_ini, change between the two finest sizes, a = 10"], "+5.3 % / -");
+  EXPECT_EQ(orders["C2009's weak layer, a = 3.2: "].rfind("observed order of dL 1, extrapolated 1 m;", 0), 0u)
+      << orders["C2009's weak layer, a = 3.2: "];
+  EXPECT_EQ(orders["C2009's weak layer, a = 10: "].rfind("observed order of dL not defined", 0), 0u)
+      << orders["C2009's weak layer, a = 10: "];
 }
 
 }  // namespace
