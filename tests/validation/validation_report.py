@@ -603,6 +603,7 @@ def figures(study, reference_rows, table_rows, fits, series, curves, option_refe
         return cpu if finite(cpu) else number(r["wall_time_s"]) * number(r.get("performance.threads") or "1")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    ax.set_prop_cycle(color=plt.cm.tab20.colors)  # twenty colours: the default ten repeat over the series
     for (group, label), (rows, hs, fs, reference, extrapolated) in series.items():
         errors = [abs(rel(f, reference)) for f in fs]
         cpu = [run_time(r) for r in rows]
