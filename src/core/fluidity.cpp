@@ -23,11 +23,19 @@ struct Corners {
 int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std::uint8_t>& active,
                            const std::vector<double>& screening, const std::vector<double>& source,
                            std::vector<double>& g, double tolerance, int max_iterations) {
+  ScreenedPoissonWork work;
+  return solve_screened_poisson(nx, nz, spacing, active, screening, source, g, tolerance, max_iterations, work);
+}
+
+int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std::uint8_t>& active,
+                           const std::vector<double>& screening, const std::vector<double>& source,
+                           std::vector<double>& g, double tolerance, int max_iterations, ScreenedPoissonWork& work) {
   const auto n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(nz);
   const double h2 = spacing * spacing;
   // Each active node's active neighbours, once: bit 0 the node at k - 1, bit 1 k + 1, bit 2 k - nx,
   // bit 3 k + nx. The products below visit them in that order.
-  std::vector<std::uint8_t> linked(n, 0);
+  std::vector<std::uint8_t>& linked = work.linked;
+  linked.assign(n, 0);
   for (int j = 0; j < nz; ++j) {
     for (int i = 0; i < nx; ++i) {
       const std::size_t k = static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nx);
@@ -37,7 +45,10 @@ int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std
     }
   }
   // The system times h^2: diagonal (active neighbours + h^2 s), off-diagonal -1 for each active neighbour.
-  std::vector<double> diagonal(n, 1.0), b(n, 0.0);
+  std::vector<double>& diagonal = work.diagonal;
+  std::vector<double>& b = work.b;
+  diagonal.assign(n, 1.0);
+  b.assign(n, 0.0);
   double b_norm = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!active[k]) {
@@ -69,7 +80,12 @@ int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std
       out[k] = sum;
     }
   };
-  std::vector<double> r(n), z(n), p(n), q(n);
+  // Every element of these is written before it is read: q by apply, r, z and p by the loop below.
+  std::vector<double>& r = work.r;
+  std::vector<double>& z = work.z;
+  std::vector<double>& p = work.p;
+  std::vector<double>& q = work.q;
+  for (std::vector<double>* v : {&r, &z, &p, &q}) v->resize(n);
   apply(g, q);
   double rz = 0.0, r_norm = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -174,7 +190,8 @@ void FluidityField::solve(const std::vector<Vec2>& x, const std::vector<Fluidity
     box_g_[k] = solved_at_[node] == solves_ - 1 ? field_[node] : local_[k];
   }
   const int max_iterations = 20 * (bx + bz) + 1000;
-  iterations_ = solve_screened_poisson(bx, bz, h, active_, screening_, local_, box_g_, tolerance, max_iterations);
+  iterations_ =
+      solve_screened_poisson(bx, bz, h, active_, screening_, local_, box_g_, tolerance, max_iterations, work_);
   if (iterations_ < 0) {
     throw std::runtime_error("the nonlocal fluidity's solve did not converge in " + std::to_string(max_iterations) +
                              " iterations (a defect: please report it with the run's checkpoint.h5)");

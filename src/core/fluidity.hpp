@@ -34,6 +34,17 @@ int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std
                            const std::vector<double>& screening, const std::vector<double>& source,
                            std::vector<double>& g, double tolerance, int max_iterations);
 
+// The arrays of one solve (each node's active neighbours, the system's diagonal and right-hand
+// side, the conjugate-gradient vectors), kept by a caller that solves every step so that a step
+// reuses their memory; their values do not carry from one solve to the next.
+struct ScreenedPoissonWork {
+  std::vector<std::uint8_t> linked;
+  std::vector<double> diagonal, b, r, z, p, q;
+};
+int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std::uint8_t>& active,
+                           const std::vector<double>& screening, const std::vector<double>& source,
+                           std::vector<double>& g, double tolerance, int max_iterations, ScreenedPoissonWork& work);
+
 class FluidityField {
  public:
   explicit FluidityField(const GridGeometry& geometry);
@@ -61,6 +72,7 @@ class FluidityField {
   // The arrays of a solve over the box of nodes the points reach, kept for their memory.
   std::vector<double> weight_, local_, screening_, box_g_;
   std::vector<std::uint8_t> active_;
+  ScreenedPoissonWork work_;
   int iterations_ = 0;
   double largest_ = 0.0;
 };
