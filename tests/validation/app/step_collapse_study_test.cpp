@@ -185,6 +185,14 @@ TEST(ValidationReport, TakesEachCaseFromTheLastFolderThatFinishedIt) {
   EXPECT_EQ(report({"a"}).count("coulomb/23"), 0u);  // alone, a has no finished row 23
 }
 
+// The cells of a row of a Markdown table the report writes ("| a | b |" -> {"a", "b"}).
+std::vector<std::string> markdown_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  for (std::size_t at = 1, next; (next = line.find(" |", at)) != std::string::npos; at = next + 2)
+    cells.push_back(line.substr(at + 1, next - at - 1));
+  return cells;
+}
+
 // The options table of the report says where gravity's work went by the end of each run: the
 // material's plastic dissipation, the base's friction and the transfers' loss, each over gravity's
 // work, from the last row of the case's timeseries.csv (docs/validation.md, "Options of the core").
@@ -205,9 +213,7 @@ TEST(ValidationReport, OptionsTableSaysWhereGravitysWorkWent) {
   std::map<std::string, std::string> shares;  // the column's cell, by the row's h
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("| flip0.9 |", 0) != 0) continue;
-    std::vector<std::string> cells;
-    for (std::size_t at = 1, next; (next = line.find(" |", at)) != std::string::npos; at = next + 2)
-      cells.push_back(line.substr(at + 1, next - at - 1));
+    const std::vector<std::string> cells = markdown_cells(line);
     ASSERT_GE(cells.size(), 8u) << line;
     shares[cells[1]] = cells[6];
   }
@@ -257,9 +263,7 @@ TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSig
       if (line.rfind(series, 0) == 0) orders[series] = line.substr(std::string(series).size());
     }
     if (line.rfind("| Coulomb base |", 0) != 0 || line.find("two finest sizes") == std::string::npos) continue;
-    std::vector<std::string> cells;
-    for (std::size_t at = 1, next; (next = line.find(" |", at)) != std::string::npos; at = next + 2)
-      cells.push_back(line.substr(at + 1, next - at - 1));
+    const std::vector<std::string> cells = markdown_cells(line);
     ASSERT_EQ(cells.size(), 5u) << line;
     checks[cells[1].substr(0, cells[1].find(" (h ="))] = cells[2] + " / " + cells[4];
   }
