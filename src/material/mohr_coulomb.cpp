@@ -478,7 +478,7 @@ MaterialState update_with_fluidity(const MohrCoulomb& model, double density, con
   const StrengthAt at = strength_at(model, state.eps_p);
   const std::optional<MaterialState> flowed =
       fluidity_return(model.nonlocal, density, shear_modulus(model), at.cohesion, at.friction_angle,
-                      strength_of(model, state.eps_p).tension, trial, state.eps_p, dt, correction);
+                      effective_tension_cutoff(model, state.eps_p), trial, state.eps_p, dt, correction);
   return flowed ? *flowed : update(model, state, d_eps);
 }
 
