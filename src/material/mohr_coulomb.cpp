@@ -64,14 +64,33 @@ Scalar softening_fraction(const MohrCoulomb& m, const Scalar& eps_p) {
   return eps_p / m.softening_plastic_strain;
 }
 
+// c, phi and psi at an equivalent plastic strain (in Pa and rad), and how far softening has
+// taken them from the initial values to the residual ones.
+template <class Scalar>
+struct Softened {
+  Scalar fraction;
+  Scalar cohesion;
+  Scalar friction_angle;
+  Scalar dilatancy_angle;
+};
+
+template <class Scalar>
+Softened<Scalar> softened(const MohrCoulomb& m, const Scalar& eps_p) {
+  const Scalar fraction = softening_fraction(m, eps_p);
+  return {fraction, m.cohesion + (m.residual_cohesion - m.cohesion) * fraction,
+          m.friction_angle + (m.residual_friction_angle - m.friction_angle) * fraction,
+          m.dilatancy_angle + (m.residual_dilatancy_angle - m.dilatancy_angle) * fraction};
+}
+
 template <class Scalar>
 Strength<Scalar> strength_of(const MohrCoulomb& m, const Scalar& eps_p) {
   using detail::sine_and_cosine;
   using std::sin;
-  const Scalar fraction = softening_fraction(m, eps_p);
-  const Scalar cohesion = m.cohesion + (m.residual_cohesion - m.cohesion) * fraction;
-  const Scalar phi = m.friction_angle + (m.residual_friction_angle - m.friction_angle) * fraction;
-  const Scalar psi = m.dilatancy_angle + (m.residual_dilatancy_angle - m.dilatancy_angle) * fraction;
+  const Softened<Scalar> at = softened(m, eps_p);
+  const Scalar& fraction = at.fraction;
+  const Scalar& cohesion = at.cohesion;
+  const Scalar& phi = at.friction_angle;
+  const Scalar& psi = at.dilatancy_angle;
   const bool psi_zero = m.dilatancy_angle == 0.0 && m.residual_dilatancy_angle == 0.0;  // the usual case
   Strength<Scalar> s;
   Scalar cos_phi;
@@ -546,10 +565,8 @@ double scaled_softening_strain(double reference_strain, double reference_cell_si
 }
 
 StrengthAt strength_at(const MohrCoulomb& model, double eps_p) {
-  const double fraction = softening_fraction(model, eps_p);
-  return {model.cohesion + (model.residual_cohesion - model.cohesion) * fraction,
-          model.friction_angle + (model.residual_friction_angle - model.friction_angle) * fraction,
-          model.dilatancy_angle + (model.residual_dilatancy_angle - model.dilatancy_angle) * fraction};
+  const Softened<double> at = softened(model, eps_p);
+  return {at.cohesion, at.friction_angle, at.dilatancy_angle};
 }
 
 double effective_tension_cutoff(const MohrCoulomb& model, double eps_p) {
