@@ -253,35 +253,56 @@ def table1(study, reference, out):
     return table_rows, checks
 
 
+# The fronts whose phases the report fits: the front of ARCHITECTURE.md "Front and stop" (checked)
+# and the 99 %-mass front (reported), by their timeseries.csv columns.
+FRONTS = [("front", "front_m"), ("99 %-mass front", "front_mass99_m")]
+
+
+def front_phases(times, front, L, t_c):
+    """The three phases of a front (x in m at times in s), in t_c: (acceleration, constant speed,
+    deceleration, t_end, fit), the fit on [0, t_end] with t_end the front's arrest time by the
+    rule above; None if the front never stops or the run is too short to fit."""
+    t_end = arrest_time(times, front, ARREST_ADVANCE * L, ARREST_WINDOW * t_c)
+    if not finite(t_end):
+        return None
+    t = [s / t_c for s in times]
+    fit = piecewise_three(t, [(x - L) / L for x in front], t_end / t_c)
+    if fit is None:
+        return None
+    _, b1, b2, _ = fit
+    return b1, b2 - b1, t_end / t_c - b2, t_end / t_c, fit
+
+
 def phases(study, out, checks, figures):
-    """Three phases of the front at a = 3.2 (row 12): durations against 0.8, 1.9, 0.6 t_c."""
+    """Three phases of the front at a = 3.2 (row 12): durations against 0.8, 1.9, 0.6 t_c. The
+    99 %-mass front's phases beside them, reported: it leaves out the thin tip."""
     fits = {}
     out.append("\n### Three phases of the front (a = 3.2, row 12)\n")
-    out.append("| base model | acceleration (t_c) | constant speed (t_c) | deceleration (t_c) | t_fin (t_c) |")
-    out.append("|---|---|---|---|---|")
+    out.append("| base model | front | acceleration (t_c) | constant speed (t_c) | deceleration (t_c) | end (t_c) |")
+    out.append("|---|---|---|---|---|---|")
     for model, group, title in MODELS:
         case, ts = study.with_series(f"{group}_row12", "timeseries.csv")
         if case is None:
             continue
         t_c = number(case["t_c_s"])
-        t_fin = number(case["t_fin_s"])
         L = number(case["L_ini_m"])
-        if not finite(t_fin):
-            out.append(f"| {title} | - | - | - | front never stopped |")
-            continue
-        t = [number(r["time_s"]) / t_c for r in ts]
-        x = [(number(r["front_m"]) - L) / L for r in ts]
-        fit = piecewise_three(t, x, t_fin / t_c)
-        if fit is None:
-            continue
-        _, b1, b2, coef = fit
-        durations = (b1, b2 - b1, t_fin / t_c - b2)
-        fits[model] = (t, x, fit, t_fin / t_c)
-        out.append(f"| {title} | {durations[0]:.2f} | {durations[1]:.2f} | {durations[2]:.2f} | {t_fin / t_c:.2f} |")
-        expected = (0.8, 1.9, 0.6)
-        worst = max(abs(d - e) / e for d, e in zip(durations, expected))
-        checks.append((title, "three phases at a = 3.2: largest |duration - (0.8, 1.9, 0.6) t_c| / expected",
-                       pct(worst), "<= 30 %", worst <= 0.30))
+        times = [number(r["time_s"]) for r in ts]
+        for label, column in FRONTS:
+            if column not in ts[0]:
+                continue
+            found = front_phases(times, [number(r[column]) for r in ts], L, t_c)
+            if found is None:
+                out.append(f"| {title} | {label} | - | - | - | never stopped |")
+                continue
+            *durations, t_end, fit = found
+            out.append(f"| {title} | {label} | {durations[0]:.2f} | {durations[1]:.2f} | {durations[2]:.2f} | {t_end:.2f} |")
+            if column != "front_m":
+                continue
+            fits[model] = ([t / t_c for t in times], [(number(r[column]) - L) / L for r in ts], fit, t_end)
+            expected = (0.8, 1.9, 0.6)
+            worst = max(abs(d - e) / e for d, e in zip(durations, expected))
+            checks.append((title, "three phases at a = 3.2: largest |duration - (0.8, 1.9, 0.6) t_c| / expected",
+                           pct(worst), "<= 30 %", worst <= 0.30))
     return fits
 
 
@@ -658,6 +679,7 @@ def main():
                       figures_folder or report)
     summary = ["## Checks (issue 6)", "", "| part | check | measured | tolerance | passes |", "|---|---|---|---|---|"]
     for part, what, measured, tolerance, ok in checks:
+        what = what.replace("|", "\\|")  # an absolute value's bars would end the cell
         summary.append(f"| {part} | {what} | {measured} | {tolerance} | {'-' if ok is None else ('yes' if ok else '**no**')} |")
     held = sorted(c for c, r in study.cases.items() if r["status"] == "finished" and bounded(r))
     if held:

@@ -12,6 +12,7 @@
 // construction (points carry it), so its change is asserted to round-off.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -275,6 +276,56 @@ TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSig
       << orders["C2009's weak layer, a = 3.2: "];
   EXPECT_EQ(orders["C2009's weak layer, a = 10: "].rfind("observed order of dL not defined", 0), 0u)
       << orders["C2009's weak layer, a = 10: "];
+}
+
+// The three phases of the report (docs/validation.md, "Three phases of the front"): a continuous
+// three-segment line fitted to (x - L_ini) / L_ini against t / t_c up to the front's arrest time,
+// for the front (checked against Lajeunesse's 0.8, 1.9 and 0.6 t_c) and the 99 %-mass front
+// (reported). Hand-made series, sampled every 0.01 t_c, that are such lines: the front advances at
+// 1, 2 and 0.5 L_ini per t_c with breaks at 0.8 and 2.7 t_c and stops at 3.3 t_c; the 99 %-mass front
+// at 0.8, 1.5 and 0.4 with breaks at 0.7 and 2.4 and stops at 3.0 t_c; both then stand still to
+// 4 t_c. Each sample before the stop advances by at least 0.004 L_ini, above the arrest rule's 0.001
+// L_ini, so the arrest times are the stops, and the breaks lie on the fit's search grid (steps of
+// 0.01 t_c), where a line through the samples fits them exactly: the durations are exact to the
+// two printed digits. The check's row stays one row of five cells: the bars of its absolute value
+// are escaped, or they would end its cell.
+TEST(ValidationReport, FitsTheThreePhasesOfTheFrontAndOfThe99PercentMassFront) {
+  if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
+  ScratchFolder scratch("validation_report_phases");
+  const double L = 0.1875, t_c = 0.247;
+  write_whole_file(scratch / "cases.csv",
+                   "case,group,label,status,aspect_ratio,delta_L_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,"
+                   "volume_relative_change,cell_size_m,n_points,cpu_time_s,reached_domain_end\n"
+                   "table1_coulomb_row12,table1_coulomb,row12,finished,3.2,0.85,0.25,0.8151,0.1875,0.247,0.001,"
+                   "0.0125,5770,30,false\n");
+  const auto line = [](double t, double b1, double b2, double stop, const double (&slope)[3]) {
+    const double u = std::min(t, stop);  // still after the stop
+    return slope[0] * u + (slope[1] - slope[0]) * std::max(0.0, u - b1) + (slope[2] - slope[1]) * std::max(0.0, u - b2);
+  };
+  std::ostringstream series;
+  series.precision(17);
+  series << "time_s,front_m,front_mass99_m,static_area_m2,flowing_area_m2\n";  // the areas for the report's figure
+  for (int k = 0; k <= 400; ++k) {
+    const double t = 0.01 * k;
+    series << t * t_c << "," << L * (1.0 + line(t, 0.8, 2.7, 3.3, {1.0, 2.0, 0.5})) << ","
+           << L * (1.0 + line(t, 0.7, 2.4, 3.0, {0.8, 1.5, 0.4})) << ",0.1,0.0125\n";
+  }
+  fs::create_directories(scratch / "cases" / "table1_coulomb_row12");
+  write_whole_file(scratch / "cases" / "table1_coulomb_row12" / "timeseries.csv", series.str());
+  const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
+  std::ifstream in(scratch / "report" / "validation.md");
+  std::map<std::string, std::string> phases;  // durations and end, by the front
+  std::string check;                          // the check's measured value and whether it passes
+  for (std::string text; std::getline(in, text);) {
+    if (text.rfind("| Coulomb base |", 0) != 0) continue;
+    const std::vector<std::string> cells = markdown_cells(text);
+    if (cells.size() == 6u) phases[cells[1]] = cells[2] + " " + cells[3] + " " + cells[4] + " " + cells[5];
+    if (cells.size() == 5u && cells[1].rfind("three phases", 0) == 0) check = cells[2] + " / " + cells[4];
+  }
+  EXPECT_EQ(phases["front"], "0.80 1.90 0.60 3.30");
+  EXPECT_EQ(phases["99 %-mass front"], "0.70 1.70 0.60 3.00");
+  EXPECT_EQ(check, "+0.0 % / yes");
 }
 
 }  // namespace
