@@ -6,6 +6,7 @@
 // each point then takes g - g_loc at its position as the nonlocal part of its update. The point's
 // local part is solved implicitly in its own update, the nonlocal part lags one step: a lagged
 // local part would be unstable at the steps the elastic waves allow (docs/theory.md).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -27,7 +28,7 @@ struct FluiditySample {
 // on each active node k,
 //   sum over its active neighbours n of (g_k - g_n) / h^2 + s_k g_k = s_k l_k,
 // the five-point Laplacian with no flux to inactive nodes (the edge half a spacing beyond the last
-// active node). Conjugate gradients with Jacobi preconditioning, from the values in g, until the
+// active node). Conjugate gradients preconditioned by MIC(0), from the values in g, until the
 // residual is at most `tolerance` times |s l|; g is 0 on inactive nodes on return. Returns the
 // iterations taken, or -1 if max_iterations did not reach the tolerance.
 int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std::uint8_t>& active,
@@ -39,7 +40,7 @@ int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std
 // reuses their memory; their values do not carry from one solve to the next.
 struct ScreenedPoissonWork {
   std::vector<std::uint8_t> linked;
-  std::vector<double> diagonal, b, r, z, p, q;
+  std::vector<double> diagonal, b, inverse_root, r, z, p, q;
 };
 int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std::uint8_t>& active,
                            const std::vector<double>& screening, const std::vector<double>& source,
@@ -73,6 +74,9 @@ class FluidityField {
   std::vector<double> weight_, local_, screening_, box_g_;
   std::vector<std::uint8_t> active_;
   ScreenedPoissonWork work_;
+  // Each point's cell (column, row) and the bilinear weights of its corners, for one solve.
+  std::vector<std::array<int, 2>> point_cell_;
+  std::vector<std::array<double, 4>> point_weight_;
   int iterations_ = 0;
   double largest_ = 0.0;
 };

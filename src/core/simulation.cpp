@@ -211,9 +211,10 @@ Mat2 Simulation::deformation_increment(std::size_t p, double dt) const {
 // step (docs/theory.md, "Nonlocal fluidity"). Points of a material without the fluidity, separated or
 // not confined take no part.
 void Simulation::solve_fluidity() {
-  const std::size_t n = points_.size();
-  fluidity_samples_.assign(n, FluiditySample{});
-  for (std::size_t p = 0; p < n; ++p) {
+  const auto n = static_cast<std::int64_t>(points_.size());
+  fluidity_samples_.assign(points_.size(), FluiditySample{});
+#pragma omp parallel for schedule(static) if (worth_parallel(points_.size()))
+  for (std::int64_t p = 0; p < n; ++p) {
     const domain::Material& material = scene_.materials[active_material(p)];
     const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&material.model);
     if (mohr_coulomb == nullptr || !nonlocal(*mohr_coulomb) || points_.opening[p] >= max_opening) continue;

@@ -78,7 +78,7 @@ void time_whole_step(benchmark::State& state, Rheology rheology) {
 
 void whole_step(benchmark::State& state) { time_whole_step(state, Rheology::rate_independent); }
 
-// The same with the nonlocal fluidity ([material.nonlocal], 10 mm grains): the grid solve (serial,
+// The same with the nonlocal fluidity ([material.nonlocal], 10 mm grains): the grid solve (serial, MIC(0),
 // from the last step's field, as in a run), the points' samples and their returns. A whole step,
 // because the solve's work depends on how much the field changed since the last one.
 void whole_step_nonlocal(benchmark::State& state) { time_whole_step(state, Rheology::nonlocal); }

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -74,6 +75,101 @@ TEST(FluidityField, ScreenedPoissonConvergesAtSecondOrderToTheContinuousSolution
   // lambda_1 (pi h / L)^2 / 12), within 5 % for these sizes.
   EXPECT_NEAR(errors[0] / errors[1], 4.0, 0.2);
   EXPECT_NEAR(errors[1] / errors[2], 4.0, 0.2);
+}
+
+// A second implementation of the solve, for the test below: conjugate gradients with Jacobi
+// preconditioning (what the solve used before MIC(0)), written from the textbook (Saad 2003, alg. 9.1)
+// over every node of an n x n lattice, all active.
+int jacobi_iterations(int n, double h, const std::vector<double>& screening, const std::vector<double>& source,
+                      std::vector<double>& g, double tolerance) {
+  const auto size = static_cast<std::size_t>(n * n);
+  const auto apply = [&](const std::vector<double>& u, std::vector<double>& out) {
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const int k = i + n * j;
+        double sum = h * h * screening[k] * u[k];
+        for (const int m : {i > 0 ? k - 1 : -1, i + 1 < n ? k + 1 : -1, j > 0 ? k - n : -1, j + 1 < n ? k + n : -1}) {
+          if (m >= 0) sum += u[k] - u[m];
+        }
+        out[k] = sum;
+      }
+    }
+  };
+  std::vector<double> diagonal(size), b(size), r(size), z(size), p(size), q(size);
+  apply(std::vector<double>(size, 1.0), diagonal);  // the row sums of the Laplacian part are 0
+  double b_norm = 0.0;
+  for (std::size_t k = 0; k < size; ++k) {
+    const auto i = static_cast<int>(k) % n, j = static_cast<int>(k) / n;
+    diagonal[k] += (i > 0) + (i + 1 < n) + (j > 0) + (j + 1 < n);
+    b[k] = h * h * screening[k] * source[k];
+    b_norm += b[k] * b[k];
+  }
+  apply(g, q);
+  double rz = 0.0;
+  for (std::size_t k = 0; k < size; ++k) {
+    r[k] = b[k] - q[k];
+    z[k] = r[k] / diagonal[k];
+    p[k] = z[k];
+    rz += r[k] * z[k];
+  }
+  for (int iteration = 0; iteration < 100000; ++iteration) {
+    double r_norm = 0.0;
+    for (const double value : r) r_norm += value * value;
+    if (std::sqrt(r_norm) <= tolerance * std::sqrt(b_norm)) return iteration;
+    apply(p, q);
+    double pq = 0.0;
+    for (std::size_t k = 0; k < size; ++k) pq += p[k] * q[k];
+    const double alpha = rz / pq;
+    double rz_next = 0.0;
+    for (std::size_t k = 0; k < size; ++k) {
+      g[k] += alpha * p[k];
+      r[k] -= alpha * q[k];
+      z[k] = r[k] / diagonal[k];
+      rz_next += r[k] * z[k];
+    }
+    for (std::size_t k = 0; k < size; ++k) p[k] = z[k] + rz_next / rz * p[k];
+    rz = rz_next;
+  }
+  return -1;
+}
+
+TEST(FluidityField, ScreenedPoissonTakesFewerIterationsThanJacobiForTheSameSolution) {
+  // A smooth bump of source on a square lattice of 128 x 128 nodes of spacing 1 / 128, xi from two to
+  // 25 cells (where the fluidity's own length spans cells, as in a run at 3.125 mm with 10 mm grains,
+  // xi 7-15 mm), from g = 0 to 1e-8.
+  const int n = 128;
+  const auto size = static_cast<std::size_t>(n * n);
+  const double h = 1.0 / n;
+  for (const double xi : {0.02, 0.05, 0.2}) {
+    SCOPED_TRACE(testing::Message() << "xi = " << xi);
+    std::vector<std::uint8_t> active(size, 1);
+    std::vector<double> screening(size, 1.0 / (xi * xi)), source(size), g(size, 0.0), g_jacobi(size, 0.0);
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const double x = (i + 0.5) * h - 0.3, z = (j + 0.5) * h - 0.6;
+        source[i + n * j] = std::exp(-(x * x + z * z) / 0.02);
+      }
+    }
+    const int iterations = solve_screened_poisson(n, n, h, active, screening, source, g, 1e-8, 10000);
+    const int jacobi = jacobi_iterations(n, h, screening, source, g_jacobi, 1e-8);
+    ASSERT_GT(iterations, 0);
+    ASSERT_GT(jacobi, 0);
+    // MIC(0) takes the condition number from O(xi^2 / h^2) to O(xi / h) (Gustafsson 1978). Measured
+    // when it replaced Jacobi: 9, 21 and 72 iterations against 51, 153 and 468. A factor that failed
+    // to Jacobi's own (e_k = d_k, no sweeps) gives 1; the sweeps with e_k = d_k (symmetric
+    // Gauss-Seidel) 20, 56 and 181, about 0.4. At most 0.3 of Jacobi's tells MIC from both.
+    EXPECT_LT(iterations, 0.3 * jacobi) << iterations << " against " << jacobi;
+    // The same solution: each residual is below 1e-8 |h^2 s l| and the h^2-scaled operator's smallest
+    // eigenvalue is h^2 s, so each solution is within 1e-8 |l| of the exact one (2-norms), the two
+    // within 2e-8 |l| of each other (measured: 3e-9, 1e-9 and 1e-10 in the largest difference,
+    // against 4.5e-7).
+    double largest = 0.0, source_norm = 0.0;
+    for (std::size_t k = 0; k < size; ++k) {
+      largest = std::max(largest, std::abs(g[k] - g_jacobi[k]));
+      source_norm += source[k] * source[k];
+    }
+    EXPECT_LT(largest, 2e-8 * std::sqrt(source_norm));
+  }
 }
 
 TEST(FluidityField, InactiveNodesCarryNoFluxAndNoValue) {
