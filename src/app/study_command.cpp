@@ -24,6 +24,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "app/commands.hpp"
 #include "app/revision.hpp"
@@ -69,11 +70,20 @@ class Ranks {
   void barrier() const {
     if (active_) MPI_Barrier(MPI_COMM_WORLD);
   }
-  // The largest of every rank's value (the study's exit status).
+  // The largest of every rank's value (the study's exit status). A rank that has run its cases
+  // waits here for the others' without spinning: in a blocking collective Open MPI polls at full
+  // speed, which takes a core from the ranks still running cases (a study's ranks are usually one a
+  // core). So the reduction is started, and tested every tenth of a second.
   int max(int value) const {
     int result = value;
-    if (active_) MPI_Allreduce(&value, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    return result;
+    if (!active_) return result;
+    MPI_Request request = MPI_REQUEST_NULL;
+    MPI_Iallreduce(&value, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &request);
+    for (int done = 0;;) {
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (done) return result;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
   }
   // A rank that cannot go on stops them all rather than leave the others at the barrier.
   [[noreturn]] void abort(int status) const {
