@@ -98,7 +98,8 @@ int solve_screened_poisson(int nx, int nz, double spacing, const std::vector<std
     if (e < sigma * diagonal[k]) e = diagonal[k];
     inverse_root[k] = 1.0 / std::sqrt(e);
   }
-  // z = M^-1 r: forward through (E - L) E^-1/2, then back through E^-1/2 (E - L^T).
+  // z = M^-1 r: forward through (D + L) D^-1/2, then back through D^-1/2 (D + L^T); L's entries are
+  // -1, so each sweep adds f times the active earlier (later) neighbours' values.
   const auto precondition = [&](const std::vector<double>& r_in, std::vector<double>& z_out) {
     for (std::size_t k = 0; k < n; ++k) {
       if (!active[k]) {
