@@ -469,6 +469,35 @@ def convergence(study, out, checks):
     return series
 
 
+def between(study, out):
+    """The Coulomb base's series with the sizes of `convergence_between` (about h / sqrt(2)) among
+    those of `convergence`: does dL move smoothly with h? Reported, not checked: the check keeps
+    to the halving series the issue asks for."""
+    for label in series_labels(study, "convergence_between"):
+        rows = sorted(convergence_series(study, "convergence", label) + convergence_series(study, "convergence_between", label),
+                      key=lambda r: -number(r["cell_size_m"]))
+        if not rows:
+            continue
+        out.append(f"\nCoulomb base, a = {label[1:]}, the sizes of `convergence` and of `convergence_between` together "
+                   "(the change from the next larger size, and its ratio to the ratio of the sizes)\n")
+        out.append("| h (m) | cells across L_ini | group | dL (m) | change of dL | change / ln(h ratio) | "
+                   "99 %-mass front - L_ini (m) | H_fin (m) | CPU time (s) |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
+        previous = None
+        for r in rows:
+            h, dl = number(r["cell_size_m"]), number(r["delta_L_m"])
+            change, per_log = "-", "-"
+            if previous is not None:
+                change = pct(rel(dl, previous[1]))
+                # The change over ln(h_coarse / h_fine): comparable between steps of ratio 2 and sqrt(2).
+                per_log = pct(rel(dl, previous[1]) / math.log(previous[0] / h))
+            cells = round(number(r["L_ini_m"]) / h)
+            bulk = number(r.get("front_mass99_m")) - number(r["L_ini_m"])
+            out.append(f"| {fmt(h, 4)} | {cells} | {r['group']} | {dl_text(r, 4)} | {change} | {per_log} | {fmt(bulk, 4)} | "
+                       f"{fmt(number(r['H_fin_m']), 4)} | {fmt(number(r['cpu_time_s']))} |")
+            previous = (h, dl)
+
+
 DISSIPATIONS = [("material", "plastic_dissipation_J_m"), ("base", "contact_dissipation_J_m"),
                 ("transfers", "transfer_dissipation_J_m")]
 
@@ -674,6 +703,7 @@ def main():
     fits = phases(study, out, checks, None)
     friction(study, out, checks)
     series = convergence(study, out, checks)
+    between(study, out)
     curves, option_reference = options(study, out, series)
     written = figures(study, reference, table_rows, fits, series, curves, option_reference,
                       figures_folder or report)

@@ -278,6 +278,57 @@ TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSig
       << orders["C2009's weak layer, a = 10: "];
 }
 
+// The sizes of `convergence_between` among those of `convergence` (docs/validation.md, "Convergence
+// in the cell size"): one table in order of falling h, each row's change against the next larger
+// size and that change over ln(h_larger / h). Hand-made runouts at a = 3.2 that rise, fall and rise
+// again; the expected cells are those definitions worked by hand, printed as the report prints
+// percentages (one decimal, signed), so they are exact to the digit shown.
+TEST(ValidationReport, MergesTheSizesBetweenIntoTheConvergenceSeriesInOrderOfSize) {
+  if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
+  ScratchFolder scratch("validation_report_between");
+  std::string text =
+      "case,group,label,status,delta_L_m,front_mass99_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,volume_relative_change,"
+      "cell_size_m,n_points,n_steps,cpu_time_s,wall_time_s,reached_domain_end\n";
+  const double halving[] = {0.025, 0.0125, 0.00625, 0.003125}, halving_runout[] = {0.70, 0.85, 0.86, 0.95};
+  for (int k = 0; k < 4; ++k) {
+    const std::string n = std::to_string(k + 1);
+    text += "convergence_a3.2_" + n + ",convergence,a3.2_" + n + ",finished," + std::to_string(halving_runout[k]) +
+            ",0.9,0.25,0.8,0.1875,0.247,0.001," + std::to_string(halving[k]) + ",1000,1000,1,1,false\n";
+  }
+  text += "convergence_between_a3.2_1,convergence_between,a3.2_1,finished,0.83,0.9,0.25,0.8,0.1875,0.247,0.001,"
+          "0.0089,1000,1000,1,1,false\n";
+  text += "convergence_between_a3.2_2,convergence_between,a3.2_2,finished,0.90,0.9,0.25,0.8,0.1875,0.247,0.001,"
+          "0.00442,1000,1000,1,1,false\n";
+  write_whole_file(scratch / "cases.csv", text);
+  const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
+  std::ifstream in(scratch / "report" / "validation.md");
+  std::vector<std::vector<std::string>> rows;  // h, cells across, group, change, change / ln(ratio)
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("Coulomb base, a = 3.2, the sizes of `convergence` and of `convergence_between`", 0) == 0) inside = true;
+    if (!inside || line.rfind("| 0.", 0) != 0) {
+      if (inside && !rows.empty() && line.empty()) break;
+      continue;
+    }
+    const std::vector<std::string> cells = markdown_cells(line);
+    ASSERT_EQ(cells.size(), 9u) << line;
+    rows.push_back({cells[0], cells[1], cells[2], cells[4], cells[5]});
+  }
+  // (0.83 - 0.85) / 0.85 = -2.35 %, over ln(0.0125 / 0.0089) = 0.3397: -6.9 %; (0.86 - 0.83) / 0.83 =
+  // +3.61 %, over ln(0.0089 / 0.00625) = 0.3535: +10.2 %; (0.90 - 0.86) / 0.86 = +4.65 %, over
+  // ln(0.00625 / 0.00442) = 0.3464: +13.4 %; (0.95 - 0.90) / 0.90 = +5.56 %, over ln(0.00442 /
+  // 0.003125) = 0.3467: +16.0 %; 0.85 / 0.70 - 1 = +21.4 %, over ln 2: +30.9 %.
+  const std::vector<std::vector<std::string>> expected = {
+      {"0.025", "8", "convergence", "-", "-"},
+      {"0.0125", "15", "convergence", "+21.4 %", "+30.9 %"},
+      {"0.0089", "21", "convergence_between", "-2.4 %", "-6.9 %"},
+      {"0.00625", "30", "convergence", "+3.6 %", "+10.2 %"},
+      {"0.00442", "42", "convergence_between", "+4.7 %", "+13.4 %"},
+      {"0.003125", "60", "convergence", "+5.6 %", "+16.0 %"}};
+  EXPECT_EQ(rows, expected);
+}
+
 // The three phases of the report (docs/validation.md, "Three phases of the front"): a continuous
 // three-segment line fitted to (x - L_ini) / L_ini against t / t_c up to the front's arrest time,
 // for the front (checked against Lajeunesse's 0.8, 1.9 and 0.6 t_c) and the 99 %-mass front
