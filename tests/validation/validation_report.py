@@ -471,31 +471,32 @@ def convergence(study, out, checks):
 
 def between(study, out):
     """The Coulomb base's series with the sizes of `convergence_between` (about h / sqrt(2)) among
-    those of `convergence`: does dL move smoothly with h? Reported, not checked: the check keeps
-    to the halving series the issue asks for."""
+    those of `convergence`: do dL and the 99 %-mass front move smoothly with h? Reported, not
+    checked: the check keeps to the halving series the issue asks for."""
     for label in series_labels(study, "convergence_between"):
         rows = sorted(convergence_series(study, "convergence", label) + convergence_series(study, "convergence_between", label),
                       key=lambda r: -number(r["cell_size_m"]))
         if not rows:
             continue
         out.append(f"\nCoulomb base, a = {label[1:]}, the sizes of `convergence` and of `convergence_between` together "
-                   "(the change from the next larger size, and its ratio to the ratio of the sizes)\n")
+                   "(each change from the next larger size, and that change over ln(h ratio))\n")
         out.append("| h (m) | cells across L_ini | group | dL (m) | change of dL | change / ln(h ratio) | "
-                   "99 %-mass front - L_ini (m) | H_fin (m) | CPU time (s) |")
-        out.append("|---|---|---|---|---|---|---|---|---|")
+                   "99 %-mass front - L_ini (m) | its change | change / ln(h ratio) | H_fin (m) | CPU time (s) |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|")
         previous = None
         for r in rows:
             h, dl = number(r["cell_size_m"]), number(r["delta_L_m"])
-            change, per_log = "-", "-"
-            if previous is not None:
-                change = pct(rel(dl, previous[1]))
-                # The change over ln(h_coarse / h_fine): comparable between steps of ratio 2 and sqrt(2).
-                per_log = pct(rel(dl, previous[1]) / math.log(previous[0] / h))
-            cells = round(number(r["L_ini_m"]) / h)
             bulk = number(r.get("front_mass99_m")) - number(r["L_ini_m"])
-            out.append(f"| {fmt(h, 4)} | {cells} | {r['group']} | {dl_text(r, 4)} | {change} | {per_log} | {fmt(bulk, 4)} | "
-                       f"{fmt(number(r['H_fin_m']), 4)} | {fmt(number(r['cpu_time_s']))} |")
-            previous = (h, dl)
+            steps = ["-"] * 4
+            if previous is not None:
+                # The change over ln(h_coarse / h_fine): comparable between steps of ratio 2 and sqrt(2).
+                log_ratio = math.log(previous[0] / h)
+                steps = [text for now, before in ((dl, previous[1]), (bulk, previous[2]))
+                         for text in (pct(rel(now, before)), pct(rel(now, before) / log_ratio))]
+            cells = round(number(r["L_ini_m"]) / h)
+            out.append(f"| {fmt(h, 4)} | {cells} | {r['group']} | {dl_text(r, 4)} | {steps[0]} | {steps[1]} | {fmt(bulk, 4)} | "
+                       f"{steps[2]} | {steps[3]} | {fmt(number(r['H_fin_m']), 4)} | {fmt(number(r['cpu_time_s']))} |")
+            previous = (h, dl, bulk)
 
 
 DISSIPATIONS = [("material", "plastic_dissipation_J_m"), ("base", "contact_dissipation_J_m"),

@@ -279,10 +279,12 @@ TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSig
 }
 
 // The sizes of `convergence_between` among those of `convergence` (docs/validation.md, "Convergence
-// in the cell size"): one table in order of falling h, each row's change against the next larger
-// size and that change over ln(h_larger / h). Hand-made runouts at a = 3.2 that rise, fall and rise
-// again; the expected cells are those definitions worked by hand, printed as the report prints
-// percentages (one decimal, signed), so they are exact to the digit shown.
+// in the cell size"): one table in order of falling h, each row's change of dL and of the 99 %-mass
+// front against the next larger size and that change over ln(h_larger / h). Hand-made runouts at a =
+// 3.2 that rise, fall and rise again, and fronts (99 %-mass front - L_ini = 0.50, 0.60, 0.65, 0.70,
+// 0.75, 0.80 m) that rise at a slowing rate; the expected cells are those definitions worked by hand,
+// printed as the report prints percentages (one decimal, signed), so they are exact to the digit
+// shown.
 TEST(ValidationReport, MergesTheSizesBetweenIntoTheConvergenceSeriesInOrderOfSize) {
   if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
   ScratchFolder scratch("validation_report_between");
@@ -290,20 +292,23 @@ TEST(ValidationReport, MergesTheSizesBetweenIntoTheConvergenceSeriesInOrderOfSiz
       "case,group,label,status,delta_L_m,front_mass99_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,volume_relative_change,"
       "cell_size_m,n_points,n_steps,cpu_time_s,wall_time_s,reached_domain_end\n";
   const double halving[] = {0.025, 0.0125, 0.00625, 0.003125}, halving_runout[] = {0.70, 0.85, 0.86, 0.95};
+  const double halving_front[] = {0.6875, 0.7875, 0.8875, 0.9875};  // L_ini = 0.1875 m
   for (int k = 0; k < 4; ++k) {
     const std::string n = std::to_string(k + 1);
-    text += "convergence_a3.2_" + n + ",convergence,a3.2_" + n + ",finished," + std::to_string(halving_runout[k]) +
-            ",0.9,0.25,0.8,0.1875,0.247,0.001," + std::to_string(halving[k]) + ",1000,1000,1,1,false\n";
+    text += "convergence_a3.2_" + n + ",convergence,a3.2_" + n + ",finished," + std::to_string(halving_runout[k]) + "," +
+            std::to_string(halving_front[k]) + ",0.25,0.8,0.1875,0.247,0.001," + std::to_string(halving[k]) +
+            ",1000,1000,1,1,false\n";
   }
-  text += "convergence_between_a3.2_1,convergence_between,a3.2_1,finished,0.83,0.9,0.25,0.8,0.1875,0.247,0.001,"
+  text += "convergence_between_a3.2_1,convergence_between,a3.2_1,finished,0.83,0.8375,0.25,0.8,0.1875,0.247,0.001,"
           "0.0089,1000,1000,1,1,false\n";
-  text += "convergence_between_a3.2_2,convergence_between,a3.2_2,finished,0.90,0.9,0.25,0.8,0.1875,0.247,0.001,"
+  text += "convergence_between_a3.2_2,convergence_between,a3.2_2,finished,0.90,0.9375,0.25,0.8,0.1875,0.247,0.001,"
           "0.00442,1000,1000,1,1,false\n";
   write_whole_file(scratch / "cases.csv", text);
   const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
   ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
   std::ifstream in(scratch / "report" / "validation.md");
-  std::vector<std::vector<std::string>> rows;  // h, cells across, group, change, change / ln(ratio)
+  // h, cells across, group; dL's change and change / ln(ratio); the 99 %-mass front's
+  std::vector<std::vector<std::string>> rows;
   bool inside = false;
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("Coulomb base, a = 3.2, the sizes of `convergence` and of `convergence_between`", 0) == 0) inside = true;
@@ -312,20 +317,22 @@ TEST(ValidationReport, MergesTheSizesBetweenIntoTheConvergenceSeriesInOrderOfSiz
       continue;
     }
     const std::vector<std::string> cells = markdown_cells(line);
-    ASSERT_EQ(cells.size(), 9u) << line;
-    rows.push_back({cells[0], cells[1], cells[2], cells[4], cells[5]});
+    ASSERT_EQ(cells.size(), 11u) << line;
+    rows.push_back({cells[0], cells[1], cells[2], cells[4], cells[5], cells[7], cells[8]});
   }
   // (0.83 - 0.85) / 0.85 = -2.35 %, over ln(0.0125 / 0.0089) = 0.3397: -6.9 %; (0.86 - 0.83) / 0.83 =
   // +3.61 %, over ln(0.0089 / 0.00625) = 0.3535: +10.2 %; (0.90 - 0.86) / 0.86 = +4.65 %, over
   // ln(0.00625 / 0.00442) = 0.3464: +13.4 %; (0.95 - 0.90) / 0.90 = +5.56 %, over ln(0.00442 /
-  // 0.003125) = 0.3467: +16.0 %; 0.85 / 0.70 - 1 = +21.4 %, over ln 2: +30.9 %.
+  // 0.003125) = 0.3467: +16.0 %; 0.85 / 0.70 - 1 = +21.4 %, over ln 2: +30.9 %. The fronts: 0.60 /
+  // 0.50 - 1 = +20.0 %, over ln 2: +28.9 %; 0.65 / 0.60: +8.33 %, +24.5 %; 0.70 / 0.65: +7.69 %,
+  // +21.8 %; 0.75 / 0.70: +7.14 %, +20.6 %; 0.80 / 0.75: +6.67 %, +19.2 %.
   const std::vector<std::vector<std::string>> expected = {
-      {"0.025", "8", "convergence", "-", "-"},
-      {"0.0125", "15", "convergence", "+21.4 %", "+30.9 %"},
-      {"0.0089", "21", "convergence_between", "-2.4 %", "-6.9 %"},
-      {"0.00625", "30", "convergence", "+3.6 %", "+10.2 %"},
-      {"0.00442", "42", "convergence_between", "+4.7 %", "+13.4 %"},
-      {"0.003125", "60", "convergence", "+5.6 %", "+16.0 %"}};
+      {"0.025", "8", "convergence", "-", "-", "-", "-"},
+      {"0.0125", "15", "convergence", "+21.4 %", "+30.9 %", "+20.0 %", "+28.9 %"},
+      {"0.0089", "21", "convergence_between", "-2.4 %", "-6.9 %", "+8.3 %", "+24.5 %"},
+      {"0.00625", "30", "convergence", "+3.6 %", "+10.2 %", "+7.7 %", "+21.8 %"},
+      {"0.00442", "42", "convergence_between", "+4.7 %", "+13.4 %", "+7.1 %", "+20.6 %"},
+      {"0.003125", "60", "convergence", "+5.6 %", "+16.0 %", "+6.7 %", "+19.2 %"}};
   EXPECT_EQ(rows, expected);
 }
 
