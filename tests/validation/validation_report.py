@@ -469,16 +469,26 @@ def convergence(study, out, checks):
     return series
 
 
+# The halving series and the group of the sizes between them (about h / sqrt(2)), with its title.
+BETWEEN = [("convergence", "convergence_between", "Coulomb base"),
+           ("convergence_weak_layer", "convergence_weak_layer_between", "C2009's weak layer")]
+
+
 def between(study, out):
-    """The Coulomb base's series with the sizes of `convergence_between` (about h / sqrt(2)) among
-    those of `convergence`: do dL and the 99 %-mass front move smoothly with h? Reported, not
-    checked: the check keeps to the halving series the issue asks for."""
-    for label in series_labels(study, "convergence_between"):
-        rows = sorted(convergence_series(study, "convergence", label) + convergence_series(study, "convergence_between", label),
+    """Each halving series of BETWEEN with the sizes of its group between: do dL and the 99 %-mass
+    front move smoothly with h? Reported, not checked: the check keeps to the halving series the
+    issue asks for."""
+    for halving, inside, title in BETWEEN:
+        between_series(study, out, halving, inside, title)
+
+
+def between_series(study, out, halving, inside, title):
+    for label in series_labels(study, inside):
+        rows = sorted(convergence_series(study, halving, label) + convergence_series(study, inside, label),
                       key=lambda r: -number(r["cell_size_m"]))
         if not rows:
             continue
-        out.append(f"\nCoulomb base, a = {label[1:]}, the sizes of `convergence` and of `convergence_between` together "
+        out.append(f"\n{title}, a = {label[1:]}, the sizes of `{halving}` and of `{inside}` together "
                    "(each change from the next larger size, and that change over ln(h ratio))\n")
         out.append("| h (m) | cells across L_ini | group | dL (m) | change of dL | change / ln(h ratio) | "
                    "99 %-mass front - L_ini (m) | its change | change / ln(h ratio) | H_fin (m) | CPU time (s) |")
