@@ -406,6 +406,11 @@ def finest_change(values):
     return (values[-1] - values[-2]) / abs(values[-1])
 
 
+def bulk_front(row):
+    """How far the 99 %-mass front (ARCHITECTURE.md "Front and stop") went beyond L_ini, in m."""
+    return number(row.get("front_mass99_m")) - number(row["L_ini_m"])
+
+
 def convergence(study, out, checks):
     """Error against run time: the cell-size series, observed order, extrapolated values."""
     series = {}
@@ -435,7 +440,7 @@ def convergence(study, out, checks):
                 quantities[key] = (fs, p, extrapolated)
             # The 99 %-mass front (ARCHITECTURE.md "Front and stop"), beside the thickness-rule front: how
             # much of dL's change with h is the thin tip's, and how much the bulk's. Reported, not checked.
-            bulk = [number(r.get("front_mass99_m")) - number(r["L_ini_m"]) for r in rows]
+            bulk = [bulk_front(r) for r in rows]
             quantities["bulk"] = (bulk, *richardson(hs, bulk))
             fs, p, ext = quantities["delta_L_m"]
             reference = ext if ext is not None else fs[-1]
@@ -496,13 +501,15 @@ def between_series(study, out, halving, inside, title):
         previous = None
         for r in rows:
             h, dl = number(r["cell_size_m"]), number(r["delta_L_m"])
-            bulk = number(r.get("front_mass99_m")) - number(r["L_ini_m"])
+            bulk = bulk_front(r)
             steps = ["-"] * 4
             if previous is not None:
                 # The change over ln(h_coarse / h_fine): comparable between steps of ratio 2 and sqrt(2).
                 log_ratio = math.log(previous[0] / h)
-                steps = [text for now, before in ((dl, previous[1]), (bulk, previous[2]))
-                         for text in (pct(rel(now, before)), pct(rel(now, before) / log_ratio))]
+                steps = []
+                for now, before in ((dl, previous[1]), (bulk, previous[2])):
+                    change = rel(now, before)
+                    steps += [pct(change), pct(change / log_ratio)]
             cells = round(number(r["L_ini_m"]) / h)
             out.append(f"| {fmt(h, 4)} | {cells} | {r['group']} | {dl_text(r, 4)} | {steps[0]} | {steps[1]} | {fmt(bulk, 4)} | "
                        f"{steps[2]} | {steps[3]} | {fmt(number(r['H_fin_m']), 4)} | {fmt(number(r['cpu_time_s']))} |")

@@ -222,6 +222,20 @@ TEST(ValidationReport, OptionsTableSaysWhereGravitysWorkWent) {
   EXPECT_EQ(shares["0.0125"], "-");
 }
 
+// The columns of a convergence study's cases.csv that the report's convergence tables read, and one
+// finished case of it: `column` holds H_fin, t_fin, L_ini, t_c and the volume change of the column
+// (kColumn32 for a = 3.2, kColumn10 for a = 10).
+const std::string kConvergenceColumns =
+    "case,group,label,status,delta_L_m,front_mass99_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,volume_relative_change,"
+    "cell_size_m,n_points,n_steps,cpu_time_s,wall_time_s,reached_domain_end\n";
+const std::string kColumn32 = "0.25,0.8,0.1875,0.247,0.001", kColumn10 = "0.2,1.0,0.1,0.319,0.002";
+
+std::string finished_case(const std::string& group, const std::string& label, double runout, double front,
+                          const std::string& column, double cell_size) {
+  return group + "_" + label + "," + group + "," + label + ",finished," + std::to_string(runout) + "," +
+         std::to_string(front) + "," + column + "," + std::to_string(cell_size) + ",1000,1000,1,1,false\n";
+}
+
 // The convergence check of the report (docs/validation.md, "Checks"): the change of dL between the
 // two finest sizes over the finer, passing when its size is below 3 %, and printed with its sign, so
 // that a runout that falls at the last halving does not read as one that rises. Hand-made series:
@@ -235,23 +249,17 @@ TEST(ValidationReport, OptionsTableSaysWhereGravitysWorkWent) {
 TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSign) {
   if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
   ScratchFolder scratch("validation_report_convergence");
-  std::string text =
-      "case,group,label,status,delta_L_m,front_mass99_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,volume_relative_change,"
-      "cell_size_m,n_points,n_steps,cpu_time_s,wall_time_s,reached_domain_end\n";
+  std::string text = kConvergenceColumns;
   const double sizes[] = {0.025, 0.0125, 0.00625, 0.003125};
   const double runout_32[] = {0.70, 0.85, 0.90, 0.89}, bulk_32[] = {0.60, 0.68, 0.72, 0.70};
   const double runout_10[] = {0.95, 1.00, 1.05, 1.10}, bulk_10[] = {0.80, 0.85, 0.90, 0.95};
   for (int k = 0; k < 4; ++k) {
-    const std::string n = std::to_string(k + 1), h = std::to_string(sizes[k]);
-    text += "convergence_a3.2_" + n + ",convergence,a3.2_" + n + ",finished," + std::to_string(runout_32[k]) + "," +
-            std::to_string(bulk_32[k] + 0.1875) + ",0.25,0.8,0.1875,0.247,0.001," + h + ",1000,1000,1,1,false\n";
-    text += "convergence_a10_" + n + ",convergence,a10_" + n + ",finished," + std::to_string(runout_10[k]) + "," +
-            std::to_string(bulk_10[k] + 0.1) + ",0.2,1.0,0.1,0.319,0.002," + h + ",1000,1000,1,1,false\n";
+    const std::string n = std::to_string(k + 1);
+    text += finished_case("convergence", "a3.2_" + n, runout_32[k], bulk_32[k] + 0.1875, kColumn32, sizes[k]);
+    text += finished_case("convergence", "a10_" + n, runout_10[k], bulk_10[k] + 0.1, kColumn10, sizes[k]);
     const double first_order[] = {0.80, 0.90, 0.95, 0.975}, fifth_order[] = {0.80, 0.90, 0.932, 0.933};
-    text += "convergence_weak_layer_a3.2_" + n + ",convergence_weak_layer,a3.2_" + n + ",finished," +
-            std::to_string(first_order[k]) + ",0.9,0.25,0.8,0.1875,0.247,0.001," + h + ",1000,1000,1,1,false\n";
-    text += "convergence_weak_layer_a10_" + n + ",convergence_weak_layer,a10_" + n + ",finished," +
-            std::to_string(fifth_order[k]) + ",0.9,0.2,1.0,0.1,0.319,0.002," + h + ",1000,1000,1,1,false\n";
+    text += finished_case("convergence_weak_layer", "a3.2_" + n, first_order[k], 0.9, kColumn32, sizes[k]);
+    text += finished_case("convergence_weak_layer", "a10_" + n, fifth_order[k], 0.9, kColumn10, sizes[k]);
   }
   write_whole_file(scratch / "cases.csv", text);
   const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
@@ -288,21 +296,14 @@ TEST(ValidationReport, TheConvergenceCheckTakesTheSizeOfTheChangeAndPrintsItsSig
 TEST(ValidationReport, MergesTheSizesBetweenIntoTheConvergenceSeriesInOrderOfSize) {
   if (!fs::exists(python)) GTEST_SKIP() << "no /usr/bin/python3 (bash .ci/setup installs it)";
   ScratchFolder scratch("validation_report_between");
-  std::string text =
-      "case,group,label,status,delta_L_m,front_mass99_m,H_fin_m,t_fin_s,L_ini_m,t_c_s,volume_relative_change,"
-      "cell_size_m,n_points,n_steps,cpu_time_s,wall_time_s,reached_domain_end\n";
+  std::string text = kConvergenceColumns;
   const double halving[] = {0.025, 0.0125, 0.00625, 0.003125}, halving_runout[] = {0.70, 0.85, 0.86, 0.95};
   const double halving_front[] = {0.6875, 0.7875, 0.8875, 0.9875};  // L_ini = 0.1875 m
-  for (int k = 0; k < 4; ++k) {
-    const std::string n = std::to_string(k + 1);
-    text += "convergence_a3.2_" + n + ",convergence,a3.2_" + n + ",finished," + std::to_string(halving_runout[k]) + "," +
-            std::to_string(halving_front[k]) + ",0.25,0.8,0.1875,0.247,0.001," + std::to_string(halving[k]) +
-            ",1000,1000,1,1,false\n";
-  }
-  text += "convergence_between_a3.2_1,convergence_between,a3.2_1,finished,0.83,0.8375,0.25,0.8,0.1875,0.247,0.001,"
-          "0.0089,1000,1000,1,1,false\n";
-  text += "convergence_between_a3.2_2,convergence_between,a3.2_2,finished,0.90,0.9375,0.25,0.8,0.1875,0.247,0.001,"
-          "0.00442,1000,1000,1,1,false\n";
+  for (int k = 0; k < 4; ++k)
+    text += finished_case("convergence", "a3.2_" + std::to_string(k + 1), halving_runout[k], halving_front[k], kColumn32,
+                          halving[k]);
+  text += finished_case("convergence_between", "a3.2_1", 0.83, 0.8375, kColumn32, 0.0089);
+  text += finished_case("convergence_between", "a3.2_2", 0.90, 0.9375, kColumn32, 0.00442);
   write_whole_file(scratch / "cases.csv", text);
   const auto result = run_program(python, {script.string(), scratch.path().string()}, scratch.path());
   ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
