@@ -13,7 +13,7 @@ endfunction()
 
 runout_module(material PUBLIC Eigen3::Eigen)
 runout_module(config PRIVATE toml11::toml11)
-runout_module(geometry PUBLIC Eigen3::Eigen PRIVATE runout_gmsh GDAL::GDAL)
+runout_module(geometry PUBLIC Eigen3::Eigen PRIVATE runout_gmsh GDAL::GDAL OpenMP::OpenMP_CXX)
 runout_module(domain PUBLIC runout_config runout_geometry runout_material)
 runout_module(core PUBLIC runout_domain runout_material OpenMP::OpenMP_CXX)
 runout_module(porepressure PUBLIC runout_material Eigen3::Eigen

@@ -39,7 +39,8 @@ foreach(layer unit verification validation regression)
       target_link_libraries(${target} PRIVATE runout_${module})
     endif()
     if(module STREQUAL "geometry")
-      target_link_libraries(${target} PRIVATE GDAL::GDAL)  # the tests write their own GeoTIFF
+      # The tests write their own GeoTIFF, and check the OpenMP thread count seeding leaves.
+      target_link_libraries(${target} PRIVATE GDAL::GDAL OpenMP::OpenMP_CXX)
     endif()
     gtest_discover_tests(${target} PROPERTIES LABELS ${layer} DISCOVERY_TIMEOUT 60)
   endforeach()

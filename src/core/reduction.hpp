@@ -63,6 +63,10 @@ std::array<double, K> deterministic_sums(std::size_t n, std::vector<double>& blo
 #pragma omp parallel if (worth_parallel(n))
   {
     const auto [first, last] = block_share(n_blocks, omp_get_thread_num(), omp_get_num_threads(), block_seconds);
+    // Every thread reads the last pass's times before any thread writes this pass's: a thread that
+    // started late would otherwise see some new times, take a share that does not fit the others',
+    // and blocks would be done twice or not at all (their points not updated, their sums stale).
+#pragma omp barrier
     for (std::int64_t b = first; b < last; ++b) {
       const auto start = std::chrono::steady_clock::now();
       std::array<double, K> sum{};

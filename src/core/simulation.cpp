@@ -75,13 +75,15 @@ Simulation::Simulation(const domain::Scene& scene)
   fbar_ = solver.fbar;
   cfl_ = solver.cfl;
   if (solver.threads > 0) omp_set_num_threads(solver.threads);
-  threads_ = omp_get_max_threads();
   for (const auto& material : scene_.materials) {
     wave_speed_ = std::max(wave_speed_, std::sqrt(p_wave_modulus(material.model) / material.density));
     const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&material.model);
     if (mohr_coulomb != nullptr && nonlocal(*mohr_coulomb) && !fluidity_) fluidity_.emplace(grid_.geometry);
   }
   seed_zones();
+  // Read after seeding, which calls gmsh (geometry::seed_polygon gives the count back): what the
+  // step's loops will run on.
+  threads_ = omp_get_max_threads();
 }
 
 void Simulation::seed_zones() {

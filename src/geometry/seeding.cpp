@@ -1,6 +1,7 @@
 #include "geometry/seeding.hpp"
 
 #include <gmsh.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -35,12 +36,16 @@ std::mutex& gmsh_mutex() {
 //    raised inside gmsh's OpenMP meshing loop then escapes the parallel region and aborts the
 //    process; with 0 meshing returns and we read the logged error instead;
 //  - General.NumThreads = 1: deterministic meshes, and the solver owns the cores.
+// gmsh applies General.NumThreads by omp_set_num_threads, on initialize and whenever the option is
+// set, and that count is the process's: left so, every parallel loop of the solver after seeding
+// would run on one thread. The session gives the caller back the count it had.
 class GmshSession {
  public:
-  GmshSession() : lock_(gmsh_mutex()) {
+  GmshSession() : lock_(gmsh_mutex()), threads_(omp_get_max_threads()) {
     try {
       gmsh::initialize(0, nullptr, false);
     } catch (const std::string& message) {  // gmsh's API throws its error text
+      omp_set_num_threads(threads_);
       throw GeometryError("gmsh failed to start: " + message);
     }
     try {
@@ -51,6 +56,7 @@ class GmshSession {
       gmsh::logger::start();
     } catch (const std::string& message) {
       gmsh::finalize();
+      omp_set_num_threads(threads_);
       throw GeometryError("gmsh failed to start: " + message);
     }
   }
@@ -60,6 +66,7 @@ class GmshSession {
       gmsh::finalize();
     } catch (...) {  // nothing useful to do in a destructor
     }
+    omp_set_num_threads(threads_);
   }
   GmshSession(const GmshSession&) = delete;
   GmshSession& operator=(const GmshSession&) = delete;
@@ -81,6 +88,7 @@ class GmshSession {
 
  private:
   std::unique_lock<std::mutex> lock_;
+  int threads_;  // the caller's OpenMP thread count, given back on every exit
 };
 
 // Removes the current gmsh model on scope exit.

@@ -3,6 +3,7 @@
 #include "geometry/seeding.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -170,6 +171,19 @@ TEST(Seeding, GmshIsRepeatableAndSafeToCallManyTimes) {
     EXPECT_EQ(first[i].position, second[i].position);
     EXPECT_EQ(first[i].area, second[i].area);
   }
+}
+
+// gmsh sets the process's OpenMP thread count to its General.NumThreads (1) when it starts; the
+// solver's loops after seeding would then run on one thread whatever the site asked for (the case
+// until 2026-12-25: metrics.json said 2 threads, the step ran on 1). Seeding gives the count back.
+// 3 is neither gmsh's 1 nor a core count this machine or CI has, so it cannot be a default.
+TEST(Seeding, GmshLeavesTheOpenMpThreadCountAsItFoundIt) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(3);
+  const Polygon l_shape{{{0, 0}, {10, 0}, {10, 3}, {3, 3}, {3, 8}, {0, 8}}};
+  EXPECT_FALSE(seed_polygon(l_shape, 0.5, SeedMethod::gmsh_quads).empty());
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  omp_set_num_threads(before);
 }
 
 TEST(Seeding, GmshCallsFromTwoThreadsAreSerialisedAndAgree) {

@@ -4,6 +4,7 @@
 // execution of the same algorithm; any race or thread-dependent reduction shows as a difference
 // in the last bits within a few steps, long before it shows in the physics.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 
@@ -33,9 +34,15 @@ core::Simulation run(int threads, int steps) {
   core::Simulation simulation(domain::build_scene(collapse(threads)));
   simulation.form_initial_state();
   for (int k = 0; k < steps; ++k) simulation.step();
+  // The count the step's loops ran on, read from OpenMP itself: until 2026-12-25 the gmsh seeding
+  // left it at 1, and this test compared one thread with one thread.
+  EXPECT_EQ(omp_get_max_threads(), threads);
   return simulation;
 }
 
+// Once the 2-thread run really ran on two threads (2026-12-25), this test failed in 2 of 6 runs on
+// a busy machine: deterministic_sums balanced its blocks by times the threads were still writing
+// (core/reduction.hpp). Each energy account is compared, not only their residual.
 TEST(ThreadCount, TwoThreadsGiveTheBitsOfOne) {
   const int steps = 400;
   const core::Simulation one = run(1, steps);
@@ -62,7 +69,15 @@ TEST(ThreadCount, TwoThreadsGiveTheBitsOfOne) {
   }
   EXPECT_GT(yielded, static_cast<int>(a.size() / 20)) << "the collapse should be under way";
   EXPECT_EQ(one.time(), two.time());
-  EXPECT_EQ(one.energies().residual, two.energies().residual);
+  const core::Energies e1 = one.energies();
+  const core::Energies e2 = two.energies();
+  EXPECT_EQ(e1.kinetic, e2.kinetic);
+  EXPECT_EQ(e1.potential, e2.potential);
+  EXPECT_EQ(e1.elastic, e2.elastic);
+  EXPECT_EQ(e1.internal_work, e2.internal_work);
+  EXPECT_EQ(e1.contact_dissipation, e2.contact_dissipation);
+  EXPECT_EQ(e1.transfer_dissipation, e2.transfer_dissipation);
+  EXPECT_EQ(e1.residual, e2.residual);
 }
 
 }  // namespace
