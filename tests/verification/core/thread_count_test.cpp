@@ -10,6 +10,7 @@
 
 #include "core/simulation.hpp"
 #include "domain/scene.hpp"
+#include "material/mohr_coulomb.hpp"
 #include "verification/core/lab_scene.hpp"
 
 namespace runout {
@@ -17,8 +18,9 @@ namespace {
 
 // A step collapse with enough points (5000) that every loop takes its parallel path
 // (core::worth_parallel), run past a reordering of the points (every 32 steps) and well into the
-// collapse, where many points yield.
-config::SiteConfig collapse(int threads) {
+// collapse, where many points yield. grain_diameter > 0: with the nonlocal fluidity of grains
+// that size ([material.nonlocal]), whose solve runs every step.
+config::SiteConfig collapse(int threads, double grain_diameter) {
   config::SiteConfig site;
   site.name = "threads";
   site.step.height = 0.4;
@@ -27,11 +29,12 @@ config::SiteConfig collapse(int threads) {
   site.grid.cell_size = 0.008;
   site.solver.threads = threads;
   site.materials = {testing::granular_phi30_config()};
+  site.materials[0].nonlocal_grain_diameter = grain_diameter;
   return site;
 }
 
-core::Simulation run(int threads, int steps) {
-  core::Simulation simulation(domain::build_scene(collapse(threads)));
+core::Simulation run(int threads, int steps, double grain_diameter) {
+  core::Simulation simulation(domain::build_scene(collapse(threads, grain_diameter)));
   simulation.form_initial_state();
   for (int k = 0; k < steps; ++k) simulation.step();
   // The count the step's loops ran on, read from OpenMP itself: until 2026-12-25 the gmsh seeding
@@ -40,13 +43,11 @@ core::Simulation run(int threads, int steps) {
   return simulation;
 }
 
-// Once the 2-thread run really ran on two threads (2026-12-25), this test failed in 2 of 6 runs on
-// a busy machine: deterministic_sums balanced its blocks by times the threads were still writing
-// (core/reduction.hpp). Each energy account is compared, not only their residual.
-TEST(ThreadCount, TwoThreadsGiveTheBitsOfOne) {
+// The 1- and 2-thread runs of the same collapse, compared field by field and account by account.
+void expect_the_bits_of_one_thread(double grain_diameter) {
   const int steps = 400;
-  const core::Simulation one = run(1, steps);
-  const core::Simulation two = run(2, steps);
+  const core::Simulation one = run(1, steps, grain_diameter);
+  const core::Simulation two = run(2, steps, grain_diameter);
   ASSERT_EQ(one.threads(), 1);
   ASSERT_EQ(two.threads(), 2);
   const auto& a = one.points();
@@ -78,6 +79,21 @@ TEST(ThreadCount, TwoThreadsGiveTheBitsOfOne) {
   EXPECT_EQ(e1.contact_dissipation, e2.contact_dissipation);
   EXPECT_EQ(e1.transfer_dissipation, e2.transfer_dissipation);
   EXPECT_EQ(e1.residual, e2.residual);
+}
+
+// Once the 2-thread run really ran on two threads (2026-12-25), this test failed in 2 of 6 runs on
+// a busy machine: deterministic_sums balanced its blocks by times the threads were still writing
+// (core/reduction.hpp). Each energy account is compared, not only their residual.
+TEST(ThreadCount, TwoThreadsGiveTheBitsOfOne) { expect_the_bits_of_one_thread(0.0); }
+
+// The same with the nonlocal fluidity (10 mm grains, as the study's test of the mechanism): its
+// solve and the carry between points and nodes are said to give the same bits on any number of
+// threads (docs/theory.md, "Nonlocal fluidity").
+TEST(ThreadCount, TwoThreadsGiveTheBitsOfOneWithTheNonlocalFluidity) {
+  const domain::Scene scene = domain::build_scene(collapse(2, 0.01));
+  const auto* model = std::get_if<MohrCoulomb>(&scene.materials.at(0).model);
+  ASSERT_TRUE(model != nullptr && nonlocal(*model)) << "the material should flow by the fluidity";
+  expect_the_bits_of_one_thread(0.01);
 }
 
 }  // namespace
