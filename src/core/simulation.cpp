@@ -74,16 +74,15 @@ Simulation::Simulation(const domain::Scene& scene)
   split_spacing_ = scene.grid.split_spacing;
   fbar_ = solver.fbar;
   cfl_ = solver.cfl;
-  if (solver.threads > 0) omp_set_num_threads(solver.threads);
   for (const auto& material : scene_.materials) {
     wave_speed_ = std::max(wave_speed_, std::sqrt(p_wave_modulus(material.model) / material.density));
     const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&material.model);
     if (mohr_coulomb != nullptr && nonlocal(*mohr_coulomb) && !fluidity_) fluidity_.emplace(grid_.geometry);
   }
   seed_zones();
-  // Read after seeding, which calls gmsh (geometry::seed_polygon gives the count back): what the
-  // step's loops will run on.
-  threads_ = omp_get_max_threads();
+  // After seeding, which calls gmsh (geometry::seed_polygon gives OpenMP's count back); relax()
+  // and step() run on this count (ThreadCountScope) and leave the caller's as it was.
+  threads_ = solver.threads > 0 ? solver.threads : omp_get_max_threads();
 }
 
 void Simulation::seed_zones() {
@@ -405,6 +404,7 @@ void Simulation::commit_new_state(double dt) {
 
 double Simulation::step() {
   if (!recording_) throw std::logic_error("Simulation::step() before form_initial_state()");
+  const ThreadCountScope threads(threads_);
   boundaries_.update_active(time_);
   const double dt = advance(false, nullptr, n_steps_);
   time_ += dt;
@@ -607,6 +607,7 @@ RelaxationReport Simulation::form_initial_state() {
 }
 
 RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_steps) {
+  const ThreadCountScope threads(threads_);
   RelaxationReport report;
   report.tolerance = tolerance;
   const bool was_recording = recording_;

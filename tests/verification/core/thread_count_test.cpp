@@ -34,12 +34,14 @@ config::SiteConfig collapse(int threads, double grain_diameter) {
 }
 
 core::Simulation run(int threads, int steps, double grain_diameter) {
+  const int callers = omp_get_max_threads();
   core::Simulation simulation(domain::build_scene(collapse(threads, grain_diameter)));
   simulation.form_initial_state();
   for (int k = 0; k < steps; ++k) simulation.step();
-  // The count the step's loops ran on, read from OpenMP itself: until 2026-12-25 the gmsh seeding
-  // left it at 1, and this test compared one thread with one thread.
-  EXPECT_EQ(omp_get_max_threads(), threads);
+  // The step runs on its own count (core::ThreadCountScope) and leaves OpenMP's as it found it:
+  // until 2026-12-25 the gmsh seeding set it to 1 for good, and this test compared one thread
+  // with one thread.
+  EXPECT_EQ(omp_get_max_threads(), callers);
   return simulation;
 }
 
