@@ -36,9 +36,10 @@ std::mutex& gmsh_mutex() {
 //    raised inside gmsh's OpenMP meshing loop then escapes the parallel region and aborts the
 //    process; with 0 meshing returns and we read the logged error instead;
 //  - General.NumThreads = 1: deterministic meshes, and the solver owns the cores.
-// gmsh applies General.NumThreads by omp_set_num_threads, on initialize and whenever the option is
-// set, and that count is the process's: left so, every parallel loop of the solver after seeding
-// would run on one thread. The session gives the caller back the count it had.
+// gmsh applies General.NumThreads by omp_set_num_threads, on initialize, whenever the option is set
+// and when it meshes: that is the count of the calling thread, the one that goes on to run the
+// solver, whose parallel loops would all run on one thread. The session gives the caller back the
+// count it had.
 class GmshSession {
  public:
   GmshSession() : lock_(gmsh_mutex()), threads_(omp_get_max_threads()) {
