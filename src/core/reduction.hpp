@@ -1,8 +1,7 @@
 #pragma once
 // Deterministic parallel sums over the points (docs/performance.md, "Parallel step"): partial
 // sums over fixed blocks of points, added in block order, give the same total for any thread
-// count; the lowest offending point index, whatever thread finds it; and the thread count a scope
-// runs its loops on.
+// count; and the lowest offending point index, whatever thread finds it.
 #include <omp.h>
 
 #include <algorithm>
@@ -94,26 +93,6 @@ template <class Term>
 double deterministic_sum(std::size_t n, std::vector<double>& block_sum, Term&& term) {
   return deterministic_sums<1>(n, block_sum, [&](std::size_t p) { return std::array<double, 1>{term(p)}; })[0];
 }
-
-// The parallel loops inside the scope run on `threads` threads; on leaving it the caller has its
-// own count back. OpenMP's count is the calling thread's setting, shared by everything else that
-// thread runs: a simulation that set it and left it so would set it for the next one in the same
-// process (a study plans and runs many), and one with the default count would take whatever the
-// last had asked.
-class ThreadCountScope {
- public:
-  explicit ThreadCountScope(int threads) : previous_(omp_get_max_threads()) {
-    if (threads != previous_) omp_set_num_threads(threads);
-  }
-  ~ThreadCountScope() {
-    if (omp_get_max_threads() != previous_) omp_set_num_threads(previous_);
-  }
-  ThreadCountScope(const ThreadCountScope&) = delete;
-  ThreadCountScope& operator=(const ThreadCountScope&) = delete;
-
- private:
-  int previous_;
-};
 
 // Lowers `lowest` to p (the first offending point is reported, whatever the thread count).
 inline void lower_to(std::atomic<std::int64_t>& lowest, std::int64_t p) {

@@ -16,6 +16,7 @@
 #include "core/shape.hpp"
 #include "core/splitting.hpp"
 #include "geometry/seeding.hpp"
+#include "geometry/thread_count.hpp"
 
 namespace runout::core {
 namespace {
@@ -404,7 +405,7 @@ void Simulation::commit_new_state(double dt) {
 
 double Simulation::step() {
   if (!recording_) throw std::logic_error("Simulation::step() before form_initial_state()");
-  const ThreadCountScope threads(threads_);
+  const geometry::ThreadCountScope threads(threads_);
   boundaries_.update_active(time_);
   const double dt = advance(false, nullptr, n_steps_);
   time_ += dt;
@@ -607,7 +608,7 @@ RelaxationReport Simulation::form_initial_state() {
 }
 
 RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_steps) {
-  const ThreadCountScope threads(threads_);
+  const geometry::ThreadCountScope threads(threads_);
   RelaxationReport report;
   report.tolerance = tolerance;
   const bool was_recording = recording_;

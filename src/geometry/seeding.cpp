@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "geometry/thread_count.hpp"
+
 namespace runout::geometry {
 namespace {
 
@@ -39,14 +41,13 @@ std::mutex& gmsh_mutex() {
 // gmsh applies General.NumThreads by omp_set_num_threads, on initialize, whenever the option is set
 // and when it meshes: that is the count of the calling thread, the one that goes on to run the
 // solver, whose parallel loops would all run on one thread. The session gives the caller back the
-// count it had.
+// count it had (ThreadCountScope).
 class GmshSession {
  public:
   GmshSession() : lock_(gmsh_mutex()), threads_(omp_get_max_threads()) {
     try {
       gmsh::initialize(0, nullptr, false);
     } catch (const std::string& message) {  // gmsh's API throws its error text
-      omp_set_num_threads(threads_);
       throw GeometryError("gmsh failed to start: " + message);
     }
     try {
@@ -57,7 +58,6 @@ class GmshSession {
       gmsh::logger::start();
     } catch (const std::string& message) {
       gmsh::finalize();
-      omp_set_num_threads(threads_);
       throw GeometryError("gmsh failed to start: " + message);
     }
   }
@@ -67,7 +67,6 @@ class GmshSession {
       gmsh::finalize();
     } catch (...) {  // nothing useful to do in a destructor
     }
-    omp_set_num_threads(threads_);
   }
   GmshSession(const GmshSession&) = delete;
   GmshSession& operator=(const GmshSession&) = delete;
@@ -89,7 +88,9 @@ class GmshSession {
 
  private:
   std::unique_lock<std::mutex> lock_;
-  int threads_;  // the caller's OpenMP thread count, given back on every exit
+  // The caller's OpenMP count, given back on every exit, a failed start included (a member: its
+  // destructor runs after finalize, and when the constructor throws).
+  ThreadCountScope threads_;
 };
 
 // Removes the current gmsh model on scope exit.

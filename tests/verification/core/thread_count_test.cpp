@@ -38,7 +38,7 @@ core::Simulation run(int threads, int steps, double grain_diameter) {
   core::Simulation simulation(domain::build_scene(collapse(threads, grain_diameter)));
   simulation.form_initial_state();
   for (int k = 0; k < steps; ++k) simulation.step();
-  // The step runs on its own count (core::ThreadCountScope) and leaves OpenMP's as it found it:
+  // The step runs on its own count (geometry::ThreadCountScope) and leaves OpenMP's as it found it:
   // until 2026-12-25 the gmsh seeding set it to 1 for good, and this test compared one thread
   // with one thread.
   EXPECT_EQ(omp_get_max_threads(), callers);

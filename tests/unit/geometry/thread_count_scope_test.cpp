@@ -1,11 +1,11 @@
-// core::ThreadCountScope: the loops inside run on the count asked for, and the caller has its own
+// geometry::ThreadCountScope: the loops inside run on the count asked for, and the caller has its own
 // back after, so that one simulation's count does not become the next one's.
-#include "core/reduction.hpp"
+#include "geometry/thread_count.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
-namespace runout::core {
+namespace runout::geometry {
 namespace {
 
 // The threads a parallel region gets, counted by the region itself.
@@ -37,4 +37,4 @@ TEST(ThreadCountScope, RunsItsLoopsOnTheCountAskedForAndGivesTheCallersBack) {
 }
 
 }  // namespace
-}  // namespace runout::core
+}  // namespace runout::geometry
