@@ -280,7 +280,8 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
   Handle group = create_group(file, "walls");
   std::vector<std::string> name, kind;
   std::vector<std::int32_t> axis, material_side, node_line, active, friction_follows_reaction;
-  std::vector<double> position, friction, normal_velocity, removal_time, normal_force, dissipated, work;
+  std::vector<double> position, friction, normal_velocity, removal_time, holding_cohesion, holding_tan_friction;
+  std::vector<double> normal_force, dissipated, work;
   for (const auto& state : walls) {
     const auto& wall = state.wall;
     name.push_back(wall.name);
@@ -294,6 +295,8 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
     friction_follows_reaction.push_back(wall.friction_follows_reaction ? 1 : 0);
     normal_velocity.push_back(wall.normal_velocity);
     removal_time.push_back(wall.removal_time);
+    holding_cohesion.push_back(wall.holding_cohesion);
+    holding_tan_friction.push_back(wall.holding_tan_friction);
     normal_force.push_back(state.normal_force);
     dissipated.push_back(state.dissipated);
     work.push_back(state.work);
@@ -308,6 +311,10 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
               "1: the friction is shared among the nodes the normal reaction reaches (base.friction_nodes)");
   write_array(group, "normal_velocity_m_s", normal_velocity, 1);
   write_array(group, "removal_time_s", removal_time, 1);
+  write_array(group, "holding_cohesion_Pa", holding_cohesion, 1,
+              "the most shear the wall holds the material with is holding_cohesion + holding_tan_friction * "
+              "sigma_n (inf: held whatever it takes)");
+  write_array(group, "holding_tan_friction", holding_tan_friction, 1);
   write_array(group, "node_line", node_line, 1, "grid index of the wall line");
   write_array(group, "active", active, 1, "1: in place, 0: removed");
   write_array(group, "normal_force_N_m", normal_force, 1);
@@ -592,6 +599,8 @@ std::vector<core::WallState> read_walls(const Reader& reader, hid_t file) {
           : std::vector<std::int32_t>(static_cast<std::size_t>(n), 0);
   const auto normal_velocity = reader.array<double>(group, where, "normal_velocity_m_s", 1, n);
   const auto removal_time = reader.array<double>(group, where, "removal_time_s", 1, n);
+  const auto holding_cohesion = reader.array<double>(group, where, "holding_cohesion_Pa", 1, n);
+  const auto holding_tan_friction = reader.array<double>(group, where, "holding_tan_friction", 1, n);
   const auto node_line = reader.array<std::int32_t>(group, where, "node_line", 1, n);
   const auto active = reader.array<std::int32_t>(group, where, "active", 1, n);
   const auto normal_force = reader.array<double>(group, where, "normal_force_N_m", 1, n);
@@ -612,6 +621,8 @@ std::vector<core::WallState> read_walls(const Reader& reader, hid_t file) {
     wall.friction_follows_reaction = friction_follows_reaction[w] != 0;
     wall.normal_velocity = normal_velocity[w];
     wall.removal_time = removal_time[w];
+    wall.holding_cohesion = holding_cohesion[w];
+    wall.holding_tan_friction = holding_tan_friction[w];
     walls[w].node_line = node_line[w];
     walls[w].active = active[w] != 0;
     walls[w].normal_force = normal_force[w];

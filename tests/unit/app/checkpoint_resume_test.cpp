@@ -491,5 +491,44 @@ TEST_F(CheckpointResume, KilledAtTwelveRandomMomentsLeavesEveryFileReadable) {
   expect_same_run(reference(), output);
 }
 
+// The base's options that give a wall a holding strength (domain::Wall::holding_*): C2009's weak
+// layer on a no-slip base, in both readings, and the Coulomb base capped at the material's strength.
+// Each is interrupted once and resumed, and must end as its own uninterrupted run. Until checkpoint
+// format 4 the holding strength was not saved, and a resumed run went on with a base that holds the
+// material whatever it takes (weak layer) or without the cap: these runs parted from the first
+// sample after the interruption.
+class ResumeWithBaseOption : public ::testing::TestWithParam<std::vector<std::string>> {};
+
+TEST_P(ResumeWithBaseOption, EndsAsItsUninterruptedRun) {
+  ScratchFolder scratch("resume_base_option");
+  std::vector<std::string> with_option;
+  for (const auto& setting : GetParam()) {
+    with_option.push_back("--set");
+    with_option.push_back(setting);
+  }
+  const auto arguments = [&](std::vector<std::string> first) {
+    first.insert(first.end(), with_option.begin(), with_option.end());
+    return run_arguments(first);
+  };
+  const fs::path reference = scratch / "reference";
+  const ProcessResult whole = run_runout(arguments({"-o", reference.string()}), scratch.path());
+  ASSERT_EQ(whole.exit_status, 0) << whole.err;
+  const fs::path output = scratch / "out";
+  {
+    const InterruptAtStep interrupt(150);  // about half of the run's 306 or more steps
+    const ProcessResult first = run_runout(arguments({"-o", output.string()}), scratch.path());
+    ASSERT_EQ(first.exit_status, 130) << first.err;
+  }
+  const ProcessResult last = run_runout(arguments({"--resume", output.string()}), scratch.path());
+  ASSERT_EQ(last.exit_status, 0) << last.err;
+  expect_same_run(reference, output);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    HoldingStrength, ResumeWithBaseOption,
+    ::testing::Values(std::vector<std::string>{"base.model=weak_layer"},
+                      std::vector<std::string>{"base.model=weak_layer", "base.layer_kind=material"},
+                      std::vector<std::string>{"base.friction_limit=material_strength"}));
+
 }  // namespace
 }  // namespace runout::app

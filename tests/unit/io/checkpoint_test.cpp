@@ -96,6 +96,8 @@ Checkpoint example_checkpoint(int n_points) {
   core::WallState gate;
   gate.wall = {"gate", 0, 0.2, -1, domain::WallKind::contact, std::numeric_limits<double>::infinity(), -0.25, 0.05};
   gate.wall.friction_follows_reaction = true;
+  gate.wall.holding_cohesion = 512.5;  // finite, unlike the default (inf), so a dropped field shows
+  gate.wall.holding_tan_friction = 0.375;
   gate.node_line = 6;
   gate.active = false;
   gate.normal_force = -0.0;
@@ -200,6 +202,8 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_EQ(u.wall.friction_follows_reaction, v.wall.friction_follows_reaction);
     EXPECT_TRUE(same_bits(u.wall.normal_velocity, v.wall.normal_velocity));
     EXPECT_TRUE(same_bits(u.wall.removal_time, v.wall.removal_time));
+    EXPECT_TRUE(same_bits(u.wall.holding_cohesion, v.wall.holding_cohesion));
+    EXPECT_TRUE(same_bits(u.wall.holding_tan_friction, v.wall.holding_tan_friction));
     EXPECT_EQ(u.node_line, v.node_line);
     EXPECT_EQ(u.active, v.active);
     EXPECT_TRUE(same_bits(u.normal_force, v.normal_force));
