@@ -518,7 +518,7 @@ TransferResult Simulation::transfer_to_points(bool relaxing) {
 // After release only (check_and_commit): the relaxation to the initial state leaves the seeded
 // points whole.
 void Simulation::split_points() {
-  const std::size_t n_split = split_stretched_points(points_, split_spacing_, boundaries_.walls());
+  const std::size_t n_split = split_stretched_points(points_, split_spacing_, grid_.geometry, boundaries_.walls());
   if (n_split == 0) return;
   n_split_ += static_cast<long>(n_split);
   work_.fit_points(points_.size());

@@ -25,7 +25,8 @@ Mat2 reduced_lattice_basis(Mat2 edges) {
 
 namespace {
 
-bool on_material_side(const Vec2& x, const std::vector<WallState>& walls) {
+bool on_material_side(const Vec2& x, const GridGeometry& grid, const std::vector<WallState>& walls) {
+  if (!grid.inside(x)) return false;
   for (const auto& state : walls) {
     if (!state.active) continue;
     const auto& wall = state.wall;
@@ -36,7 +37,8 @@ bool on_material_side(const Vec2& x, const std::vector<WallState>& walls) {
 
 }  // namespace
 
-std::size_t split_stretched_points(Points& points, double max_spacing, const std::vector<WallState>& walls) {
+std::size_t split_stretched_points(Points& points, double max_spacing, const GridGeometry& grid,
+                                   const std::vector<WallState>& walls) {
   const std::size_t n = points.size();
   std::size_t n_split = 0;
   for (std::size_t p = 0; p < n; ++p) {
@@ -44,7 +46,7 @@ std::size_t split_stretched_points(Points& points, double max_spacing, const std
     if (!(edge.norm() > max_spacing)) continue;
     const Vec2 quarter = 0.25 * edge;
     const Vec2 x = points.x[p];
-    if (!on_material_side(x - quarter, walls) || !on_material_side(x + quarter, walls)) continue;
+    if (!on_material_side(x - quarter, grid, walls) || !on_material_side(x + quarter, grid, walls)) continue;
     // Both halves keep the point's v and C: the pair's momentum, kinetic energy and APIC inertia
     // are the point's, so the energy accounts hold across the split. Their affine fields are the
     // point's shifted by -/+ C quarter: the next points-to-grid transfer sees the point's field

@@ -25,9 +25,12 @@ namespace runout::core {
 Mat2 reduced_lattice_basis(Mat2 edges);
 
 // Splits each point whose longer reduced edge exceeds `max_spacing` (m) in two along that edge, on
-// the material side of every active wall (a point that would put a half through one waits).
+// the material side of every active wall and inside the grid's domain (a point that would put a
+// half through a wall or off the grid waits: the next points-to-grid transfer, which runs before
+// the step's guards, would write a half's stencil past the grid's ghost nodes).
 // Appends the new halves, with new ids (the next numbers, so that the ids stay 0 .. n - 1);
 // returns how many points were split.
-std::size_t split_stretched_points(Points& points, double max_spacing, const std::vector<WallState>& walls);
+std::size_t split_stretched_points(Points& points, double max_spacing, const GridGeometry& grid,
+                                   const std::vector<WallState>& walls);
 
 }  // namespace runout::core

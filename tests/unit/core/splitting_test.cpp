@@ -60,6 +60,10 @@ TEST(ReducedLatticeBasis, StretchKeepsItsEdges) {
   }
 }
 
+// A grid whose domain holds the point of one_point (0.3, 0.2) and its halves with room to spare:
+// 1 m x 1 m of 0.0125 m cells.
+const core::GridGeometry roomy{.origin = Vec2::Zero(), .cell_size = 0.0125, .n_cells_x = 80, .n_cells_z = 80};
+
 core::Points one_point(const Mat2& edges) {
   core::Points points;
   points.add(Vec2(0.3, 0.2), 0.00625 * 0.00625, 1600.0, 1, 2);
@@ -81,7 +85,7 @@ TEST(SplitStretchedPoints, HalvesThePointAlongItsStretch) {
   edges.col(1) = 0.025 * along;
   core::Points points = one_point(edges);
   const core::Points before = points;
-  const std::size_t n_split = core::split_stretched_points(points, 0.0125, {});
+  const std::size_t n_split = core::split_stretched_points(points, 0.0125, roomy, {});
   ASSERT_EQ(n_split, 1u);
   ASSERT_EQ(points.size(), 2u);
   // A quarter of the stretched edge either side of the point, each half of its mass and volume.
@@ -117,16 +121,33 @@ TEST(SplitStretchedPoints, LeavesAPointWithinTheLimitOrAHalfBeyondAWall) {
   edges << 0.0, 0.025, 0.003, 0.0;  // stretched along x, 0.025 m
   // Within the limit: nothing happens.
   core::Points points = one_point(edges);
-  EXPECT_EQ(core::split_stretched_points(points, 0.026, {}), 0u);
+  EXPECT_EQ(core::split_stretched_points(points, 0.026, roomy, {}), 0u);
   EXPECT_EQ(points.size(), 1u);
   // A wall at x = 0.295 (material on its right): the left half would sit at 0.29375, beyond it.
   core::WallState wall;
   wall.wall = {.name = "back", .axis = 0, .position = 0.295, .material_side = +1};
-  EXPECT_EQ(core::split_stretched_points(points, 0.0125, {wall}), 0u);
+  EXPECT_EQ(core::split_stretched_points(points, 0.0125, roomy, {wall}), 0u);
   EXPECT_EQ(points.size(), 1u);
   // The same wall removed (a gate opened): it splits.
   wall.active = false;
-  EXPECT_EQ(core::split_stretched_points(points, 0.0125, {wall}), 1u);
+  EXPECT_EQ(core::split_stretched_points(points, 0.0125, roomy, {wall}), 1u);
+  EXPECT_EQ(points.size(), 2u);
+}
+
+TEST(SplitStretchedPoints, LeavesAPointWhoseHalfWouldLeaveTheGrid) {
+  // The domain's edge at x = 0.3 + 0.005 (no wall there: the top of a scene is open): the right
+  // half would sit at 0.30625, off the grid, where its stencil would reach past the ghost nodes.
+  Mat2 edges;
+  edges << 0.0, 0.025, 0.003, 0.0;  // stretched along x, 0.025 m
+  core::Points points = one_point(edges);
+  const core::GridGeometry narrow{.origin = Vec2(0.305 - 0.0125 * 8, 0.0), .cell_size = 0.0125, .n_cells_x = 8, .n_cells_z = 80};
+  ASSERT_TRUE(narrow.inside(points.x[0]));
+  EXPECT_EQ(core::split_stretched_points(points, 0.0125, narrow, {}), 0u);
+  EXPECT_EQ(points.size(), 1u);
+  // A grid one cell wider takes both halves.
+  core::GridGeometry wider = narrow;
+  wider.n_cells_x += 1;
+  EXPECT_EQ(core::split_stretched_points(points, 0.0125, wider, {}), 1u);
   EXPECT_EQ(points.size(), 2u);
 }
 
