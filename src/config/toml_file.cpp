@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <vector>
@@ -84,6 +85,18 @@ std::string shortened(const std::string& line) {
   return cut < squeezed.size() ? squeezed.substr(0, cut) + "... (" + std::to_string(line.size()) + " bytes)" : squeezed;
 }
 
+// The unit of the keys named `leaf` (the last part of a dotted key), if any key of a site or material
+// file has that name; a leaf names one quantity wherever it appears, so the first match is the unit.
+std::optional<std::string> unit_of_leaf(const std::string& leaf) {
+  for (const auto& key : schema::site_keys()) {
+    if (key.leaf() == leaf) return key.unit.name;
+  }
+  for (const auto& key : schema::material_keys()) {
+    if (key.leaf() == leaf) return key.unit.name;
+  }
+  return std::nullopt;
+}
+
 // toml11's multi-line report ("[error] toml::parse_table: invalid line format / --> file / 5 |
 // cell_size_m = 0,6 / ^--- expected newline, but got ','.") as one line, plus a hint for the slips
 // that cause most syntax errors. The file and line travel in ConfigError, not in the text.
@@ -122,7 +135,7 @@ std::string clean_toml_message(const std::string& what) {
   const std::string offending = sources.empty() ? std::string{} : sources.back();
   static const std::regex comma_decimal(R"(^([\w.-]+)\s*=\s*([-+]?\d+),(\d+)\s*(#.*)?$)");
   static const std::regex percent(R"(^([\w.-]+)\s*=\s*([-+]?(\d+\.?\d*|\.\d+))\s*%)");
-  static const std::regex unit_after_number(R"(^([\w.-]+)\s*=\s*([-+]?[\d.]+([eE][-+]?\d+)?)\s+[A-Za-z])");
+  static const std::regex unit_after_number(R"(^([\w.-]+)\s*=\s*([-+]?[\d.]+([eE][-+]?\d+)?)\s*([A-Za-z][A-Za-z/0-9]*))");
   static const std::regex bare_word(R"(^([\w.-]+)\s*=\s*([A-Za-z_][A-Za-z0-9_.-]*)\s*(#.*)?$)");
   if (std::regex_search(offending, match, comma_decimal)) {
     message += ". A comma decimal? Write " + std::string(match[1]) + " = " + std::string(match[2]) + "." +
@@ -131,8 +144,15 @@ std::string clean_toml_message(const std::string& what) {
     message += ". A percent? Write it as a fraction: " + std::string(match[1]) + " = " +
                format_number(parse_number(match[2]) / 100.0);
   } else if (std::regex_search(offending, match, unit_after_number)) {
-    message += ". A unit after the number? Units are in the key names: " + std::string(match[1]) + " = " +
-               std::string(match[2]);
+    const std::string key = match[1];
+    const std::string written_unit = match[4];
+    const std::optional<std::string> unit = unit_of_leaf(key.substr(key.rfind('.') + 1));
+    message += ". A unit after the number? Units are in the key names: ";
+    if (unit && !unit->empty() && *unit != written_unit) {
+      message += "write the number in " + *unit + ", converted from " + written_unit + ", alone: " + key + " = ...";
+    } else {
+      message += key + " = " + std::string(match[2]);
+    }
   } else if (std::regex_search(offending, match, bare_word)) {
     message += ". Text values need double quotes: " + std::string(match[1]) + " = \"" + std::string(match[2]) + "\"";
   } else if (message.find("already exists") != std::string::npos) {

@@ -24,6 +24,8 @@ inline const std::vector<BadSite> bad_site_table = {
     {"missing_material", "missing_material/site.toml", 7, "step.material", "material 'granular_phi3' not found; looked for"},
     {"comma_decimal", "comma_decimal/site.toml", 6, "", "A comma decimal?"},
     {"zero_cell_size.toml", "zero_cell_size.toml", 5, "grid.cell_size_m", "must be > 0 (got 0)"},
+    {"unit_after_number", "unit_after_number/site.toml", 6, "", "A unit after the number? Units are in the key names: height_m = 0.6"},
+    {"unit_after_number_other", "unit_after_number_other/site.toml", 7, "", "A unit after the number? Units are in the key names: write the number in m, converted from mm, alone: cell_size_m = ..."},
     {"unit_in_string", "unit_in_string/site.toml", 6, "step.height_m", "expected a number (in m), got the string \"0.6 m\"; write the number alone, without quotes or unit: height_m = 0.6"},
     {"width_and_aspect", "width_and_aspect/site.toml", 8, "step.width_m", "give aspect_ratio or width_m, not both (step.aspect_ratio is on line 7)"},
     {"unknown_table", "unknown_table/site.toml", 5, "grd", "unknown table [grd]; did you mean [grid]?"},
