@@ -99,7 +99,7 @@ class Ranks {
 
 struct PlannedCase {
   config::StudyCase study_case;
-  std::vector<std::string> overrides;  // the case's, then the command line's
+  std::vector<std::string> overrides;  // the case's, with the command line's laid over them (config::laid_over)
   std::string config_hash;
   double cost = 0.0;                   // estimated point-updates to the end time
   int rank = -1;                       // the rank that runs it; -1: not selected (--group)
@@ -213,8 +213,7 @@ std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptio
   for (const auto& study_case : study.cases) {
     const bool selected = (options.groups.empty() || contains(options.groups, study_case.group)) &&
                           (options.cases.empty() || contains(options.cases, study_case.id));
-    PlannedCase entry{study_case, study_case.overrides, "", 0.0, -1, selected};
-    entry.overrides.insert(entry.overrides.end(), options.overrides.begin(), options.overrides.end());
+    PlannedCase entry{study_case, config::laid_over(study_case.overrides, options.overrides), "", 0.0, -1, selected};
     try {
       const config::SiteConfig site = config::load_site(study.site, entry.overrides);
       const domain::Scene scene = domain::build_scene(site);

@@ -579,6 +579,21 @@ void check_problem_size(const Document& document, const SiteConfig& site, const 
                           cell_key));
 }
 
+// site.name names the run's output folder (out/NAME when -o is not given): it must be one folder
+// name, not a path that would put the run elsewhere ("/tmp/x", "../x") or straight into out/ ("").
+void check_site_name(const Document& document, const SiteConfig& site) {
+  const Entry* where = document.find("site.name");
+  if (!where) return;  // the folder's or the file's own name
+  const std::string& name = site.name;
+  const bool one_folder = !name.empty() && name != "." && name != ".." &&
+                          name.find_first_of(std::string("/\\\0", 3)) == std::string::npos;
+  if (!one_folder) {
+    throw ConfigError(where->file, where->line, "site.name",
+                      "\"" + schema::excerpt(name) + "\" is not allowed: it names the output folder (out/NAME), so it must be " +
+                          "one folder name, not empty, '.', '..' or holding '/' or '\\'");
+  }
+}
+
 void check_step_collapse(const Document& document, SiteConfig& site) {
   const Entry* width = document.find("step.width_m");
   if (width) {
@@ -677,6 +692,27 @@ bool step_collapse_supports(ConstitutiveKind model) {
 
 }  // namespace
 
+std::string other_spelling(const std::string& key) {
+  if (const auto* site_key = schema::find_site_key(key)) return site_key->alternative;
+  if (const auto* material_key = schema::find_material_key(key)) return material_key->alternative;
+  return {};
+}
+
+std::vector<std::string> laid_over(const std::vector<std::string>& base, const std::vector<std::string>& over) {
+  std::vector<std::string> replaced;
+  for (const auto& raw : over) {
+    const std::string key = override_key(raw);
+    replaced.push_back(key);
+    if (const std::string other = other_spelling(key); !other.empty()) replaced.push_back(other);
+  }
+  std::vector<std::string> laid;
+  for (const auto& raw : base) {
+    if (std::find(replaced.begin(), replaced.end(), override_key(raw)) == replaced.end()) laid.push_back(raw);
+  }
+  laid.insert(laid.end(), over.begin(), over.end());
+  return laid;
+}
+
 void reject_repeated_overrides(const std::vector<std::string>& overrides) {
   struct Given {
     std::string path;
@@ -743,6 +779,7 @@ SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::s
   config.overrides = overrides;
   apply(document, keys, config);
   check_bounds_between_keys(document, keys, config);
+  check_site_name(document, config);
   if (config.kind == "step_collapse") check_step_collapse(document, config);
 
   const fs::path site_folder = file.parent_path();  // empty for a file in the working folder

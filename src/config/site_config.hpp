@@ -202,6 +202,15 @@ void reject_repeated_overrides(const std::vector<std::string>& overrides);
 // The key of "KEY=VALUE", without the blanks around it ("" when there is no '=').
 std::string override_key(const std::string& override);
 
+// The key's other spelling (step.width_m <-> step.aspect_ratio, material.density_kg_m3 <->
+// material.unit_weight_kN_m3), "" when it has none or is not a key.
+std::string other_spelling(const std::string& key);
+
+// `over` laid over `base` ("KEY=VALUE" each): base's settings of a key that `over` sets, in either
+// spelling, are left out, then `over` follows. How a study's command-line --set replaces each case's
+// own value of a key (runout study --set, docs/sites.md).
+std::vector<std::string> laid_over(const std::vector<std::string>& base, const std::vector<std::string>& over);
+
 // Every effective value of the site and its materials, one "key = value" line each, keys sorted,
 // reals in SI with 12 significant digits, file paths left out: what config_hash digests, and what
 // an output may store to say exactly which configuration made it.

@@ -159,7 +159,7 @@ std::vector<SiteKey> make_site_keys() {
   // [site]
   keys.push_back(with_presence(
       text<S>("site.name", [](auto& s) -> auto& { return s.name; },
-              "Name of the site, used in outputs."),
+              "Name of the site, used in outputs and as the output folder out/NAME when -o is not given: one folder name (not empty, '.' or '..', without '/' or '\\')."),
       Presence::defaulted, "folder name (or file stem)"));
   keys.push_back(with_presence(
       text<S>("site.kind", [](auto& s) -> auto& { return s.kind; },

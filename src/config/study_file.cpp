@@ -159,9 +159,11 @@ class StudyReader {
     std::vector<std::pair<std::string, std::string>> places;  // key, the table that sets it
     const auto place = [&](const std::string& key, const std::string& where, const toml::value& at) {
       for (const auto& [earlier, earlier_where] : places) {
-        if (earlier == key) {
+        if (earlier == key || earlier == other_spelling(key)) {
           const std::string other = earlier_where == where ? "it already sets" : prefix + "." + earlier_where + " sets";
-          fail(at, prefix + "." + where, "sets '" + key + "', which " + other + ": give each key of a group in one place");
+          const std::string spelt = earlier == key ? "" : " (as '" + earlier + "', its other spelling)";
+          fail(at, prefix + "." + where,
+               "sets '" + key + "', which " + other + spelt + ": give each key of a group in one place");
         }
       }
       places.emplace_back(key, where);
@@ -177,9 +179,15 @@ class StudyReader {
                  std::to_string(n_zip) + ": the lists of a zip table are read position by position and need equal lengths");
       }
     }
+    // Each list has at least one value and at most most_cases (checked as the product grows), so
+    // the product cannot wrap: 16 lists of 16 values are 2^64 cases, which is 0 in a size_t.
     std::size_t n_cross = 1;
-    for (const auto& [key, values] : cross) n_cross *= values.size();
-    if (n_zip * n_cross > most_cases || cases.size() + n_zip * n_cross > most_cases) {
+    for (const auto& [key, values] : cross) {
+      n_cross = values.size() > most_cases ? most_cases + 1 : n_cross * values.size();
+      if (n_cross > most_cases) break;
+    }
+    if (n_zip > most_cases || n_cross > most_cases || n_zip * n_cross > most_cases ||
+        cases.size() + n_zip * n_cross > most_cases) {
       fail(group, prefix, "expands to more than " + std::to_string(most_cases) + " cases in the study");
     }
     const std::vector<std::string> labels = texts(group, "labels", prefix + ".labels");

@@ -120,6 +120,10 @@ const std::vector<BadOverride> bad_overrides = {
     // 0.5 s between samples is more than the site file's frame interval of 0.02 s.
     {"output.sample_interval_s=0.5", "key 'output.sample_interval_s': must be <= output.frame_interval_s"},
     {"no_equals_sign", "expected key=value"},
+    // site.name names the output folder out/NAME: not a path, not empty (the run would land in out/).
+    {"site.name=/tmp/elsewhere", "key 'site.name': \"/tmp/elsewhere\" is not allowed: it names the output folder (out/NAME)"},
+    {"site.name=../up", "key 'site.name': \"../up\" is not allowed"},
+    {"site.name=", "key 'site.name': \"\" is not allowed"},
 };
 
 void PrintTo(const BadOverride& bad, std::ostream* stream) { *stream << "--set " << bad.setting; }

@@ -216,6 +216,34 @@ TEST(Study, CaseOptionRunsOnlyTheCasesNamed) {
   }
 }
 
+// The study's --set replaces each case's own value of a key (docs/sites.md), in either spelling:
+// here the zipped aspect ratio by step.width_m. Every case then is the site with that width alone,
+// each equal to `runout run` with the --set options the case keeps (the independent path).
+TEST(Study, CommandLineSetReplacesTheCasesValueOfAKeyInEitherSpelling) {
+  ScratchFolder scratch("study_set_over");
+  const std::string study = "[study]\nname = \"over\"\nsite = \"" + test_data("sites/tiny_step").string() + "\"\n"
+                            "[[group]]\nname = \"g\"\nset = [\"output.vtk=false\"]\n"
+                            "[group.zip]\n\"step.aspect_ratio\" = [2.0, 4.0]\n\"grid.cell_size_m\" = [0.1, 0.05]\n";
+  write_whole_file(scratch / "over.toml", study);
+  const auto result = run_runout({"study", (scratch / "over.toml").string(), "-o", (scratch / "out").string(), "--set",
+                                  "step.width_m=0.2", "--set", "grid.cell_size_m=0.1"},
+                                 scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
+  const auto alone = run_runout({"run", test_data("sites/tiny_step").string(), "-q", "-o", (scratch / "alone").string(),
+                                 "--set", "output.vtk=false", "--set", "step.width_m=0.2", "--set", "grid.cell_size_m=0.1"},
+                                scratch.path());
+  ASSERT_EQ(alone.exit_status, 0) << alone.err;
+  for (const char* id : {"g_1", "g_2"}) {
+    EXPECT_EQ(numbers_of(scratch / "out" / "cases" / id), numbers_of(scratch / "alone")) << id;
+  }
+  // cases.csv lists the settings each case ran with: the command line's, not the replaced ones.
+  for (const auto& line : csv_lines(scratch / "out" / "cases.csv")) {
+    if (line.rfind("g_", 0) != 0) continue;
+    EXPECT_EQ(line.find("aspect_ratio"), std::string::npos) << line;
+    EXPECT_EQ(line.find("cell_size_m=0.05"), std::string::npos) << line;
+  }
+}
+
 struct BadStudy {
   std::string name;
   std::string text;           // the study file
@@ -249,6 +277,19 @@ TEST(Study, BadStudiesAreRefusedWithStatusTwoAndNothingWritten) {
        "bad.toml:7: key 'group(g).cross': sets 'grid.cell_size_m', which group(g).set sets: give each key of a group in one place"},
       {"key twice in set", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\nset = [\"step.height_m=0.4\", \"step.height_m=0.3\"]\n" +
        group.substr(group.find("[group.zip]")), {}, "sets 'step.height_m', which it already sets"},
+      // 16 lists of 16 values: 2^64 cases, which a size_t product wraps to 0 (a study of no cases).
+      {"cross of 2^64 cases", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\n[group.cross]\n" + [] {
+         std::string lists;
+         for (int k = 0; k < 16; ++k) {
+           lists += "\"solver.key" + std::to_string(k) + "\" = [" ;
+           for (int v = 0; v < 16; ++v) lists += std::to_string(v) + (v < 15 ? ", " : "]\n");
+         }
+         return lists;
+       }(), {}, "expands to more than 10000 cases in the study"},
+      // Both spellings of the column's width in one group: every case would fail at its run.
+      {"key in set and zip in its other spelling", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\n"
+       "set = [\"step.width_m=0.2\"]\n" + group.substr(group.find("[group.zip]")) + "\"step.aspect_ratio\" = [2.0]\n", {},
+       "sets 'step.aspect_ratio', which group(g).set sets (as 'step.width_m', its other spelling)"},
       {"key in zip and cross", "[study]\nname = \"s\"\n" + site + group + "[group.cross]\n\"grid.cell_size_m\" = [0.05]\n", {},
        "key 'group(g).cross': sets 'grid.cell_size_m', which group(g).zip sets"},
   };
