@@ -263,8 +263,18 @@ double next_after(double next, double interval, double t) {
   return next + interval * std::ceil((t - next) / interval + 1e-12);
 }
 
+// The relaxation before release, told in run.log: how it ended, or why the simulation could not
+// go on (the SimulationError goes on to the caller, status 3, with the same words on stderr).
+// Ctrl-C and SIGTERM end it early (report.stopped).
 core::RelaxationReport form_initial_state(core::Simulation& simulation, io::RunOutputs& outputs, bool quiet) {
-  const core::RelaxationReport relaxation = simulation.form_initial_state();
+  core::RelaxationReport relaxation;
+  try {
+    relaxation = simulation.form_initial_state([] { return interrupt_requested.load(); });
+  } catch (const core::SimulationError& error) {
+    outputs.log(std::string("simulation failed in the initial relaxation, before release: ") + error.what());
+    throw;
+  }
+  if (relaxation.stopped) return relaxation;
   std::ostringstream relaxed;
   relaxed << "initial state: " << relaxation.n_steps << " relaxation steps, out-of-balance " << relaxation.out_of_balance
           << " (tolerance " << relaxation.tolerance << ")" << (relaxation.converged ? "" : " NOT CONVERGED");
@@ -304,6 +314,10 @@ int run(const RunOptions& options) {
   outputs.log("runout " + version_text() + ", " + utc_now());
   outputs.log("command: " + options.command_line);
   outputs.log("site: " + site.file.string() + " (config hash " + site.config_hash + ")");
+  // From here on a Ctrl-C or SIGTERM ends the run in order: the relaxation stops, or the time loop
+  // saves a checkpoint and stops (docs/checkpoint.md).
+  std::signal(SIGINT, request_interrupt);
+  std::signal(SIGTERM, request_interrupt);
   const auto wall_start = std::chrono::steady_clock::now();
   core::RelaxationReport relaxation;
   if (resuming) {
@@ -315,6 +329,15 @@ int run(const RunOptions& options) {
                 std::to_string(simulation.grid().geometry.n_cells()) + " cells of " +
                 std::to_string(scene.grid.cell_size) + " m");
     relaxation = form_initial_state(simulation, outputs, options.quiet);
+    if (relaxation.stopped) {
+      // Nothing was released, so there is no state to resume from: the run starts again.
+      const std::string text = "interrupted in the initial relaxation, after " + std::to_string(relaxation.n_steps) +
+                               " steps, before release; no checkpoint: start the run again with -o " + folder.string() +
+                               " --overwrite";
+      outputs.log(text);
+      if (!options.quiet) std::cerr << text << "\n";
+      return exit_interrupted;
+    }
   }
 
   metrics::Recorder recorder(simulation);
@@ -358,8 +381,6 @@ int run(const RunOptions& options) {
     if (output.checkpoint_interval > 0.0) save_checkpoint(io::RunStatus::running, "");  // at release
   }
 
-  std::signal(SIGINT, request_interrupt);
-  std::signal(SIGTERM, request_interrupt);
   const double end_time = site.solver.end_time;
   std::string stop_reason = "end time reached";
   Progress progress(options.quiet, end_time, simulation.time(), simulation.n_steps());

@@ -594,7 +594,7 @@ void Simulation::set_release_references() {
   energy_scale_ = potential_above_datum + elastic_at_release_ + kinetic_at_release_;
 }
 
-RelaxationReport Simulation::form_initial_state() {
+RelaxationReport Simulation::form_initial_state(const std::function<bool()>& stop) {
   prepare_points();
   assign_initial_stress();
   const auto& initial = scene_.config.initial;
@@ -602,12 +602,12 @@ RelaxationReport Simulation::form_initial_state() {
   // allowed steps (C2009 para. 24); K0 starts from (near) equilibrium at full gravity.
   const int ramp_steps =
       initial.method == config::InitialStress::gravity ? std::max(1, initial.relaxation_max_steps / 4) : 0;
-  const RelaxationReport report = relax(initial.relaxation_max_steps, initial.relaxation_tolerance, ramp_steps);
-  mark_release();
+  const RelaxationReport report = relax(initial.relaxation_max_steps, initial.relaxation_tolerance, ramp_steps, stop);
+  if (!report.stopped) mark_release();
   return report;
 }
 
-RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_steps) {
+RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_steps, const std::function<bool()>& stop) {
   const geometry::ThreadCountScope threads(threads_);
   RelaxationReport report;
   report.tolerance = tolerance;
@@ -615,6 +615,10 @@ RelaxationReport Simulation::relax(int max_steps, double tolerance, int ramp_ste
   recording_ = false;
   const Vec2 full_gravity = gravity_;
   for (report.n_steps = 0; report.n_steps < max_steps; ++report.n_steps) {
+    if (stop && stop()) {
+      report.stopped = true;
+      break;
+    }
     if (ramp_steps > 0) gravity_ = full_gravity * std::min(1.0, (report.n_steps + 1.0) / ramp_steps);
     advance(true, &report.out_of_balance, report.n_steps);
     const bool loaded = report.n_steps + 1 >= ramp_steps;

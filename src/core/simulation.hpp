@@ -6,6 +6,7 @@
 //   sim.form_initial_state();          // K0 (or gravity) stress + damped relaxation, gate closed
 //   while (sim.time() < end) sim.step();
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -78,17 +79,21 @@ struct RelaxationReport {
   double out_of_balance = 0.0;    // sum |unbalanced nodal force| / sum |nodal weight|
   double tolerance = 0.0;
   bool converged = false;
+  bool stopped = false;           // ended by the caller's stop request (Ctrl-C), not released
 };
 
 class Simulation {
  public:
   explicit Simulation(const domain::Scene& scene);
 
-  RelaxationReport form_initial_state();
+  // `stop`, asked before every relaxation step, ends the relaxation early (report.stopped; the
+  // material is then not released and step() may not follow): a Ctrl-C during a long relaxation.
+  RelaxationReport form_initial_state(const std::function<bool()>& stop = {});
   // Damped quasi-static steps from the current state (simulated time does not advance) until the
-  // out-of-balance force falls below `tolerance` or `max_steps` are done; gravity grows linearly
-  // over the first `ramp_steps`. Used by form_initial_state() and for quasi-static loading.
-  RelaxationReport relax(int max_steps, double tolerance, int ramp_steps = 0);
+  // out-of-balance force falls below `tolerance` or `max_steps` are done, or `stop` says so; gravity
+  // grows linearly over the first `ramp_steps`. Used by form_initial_state() and for quasi-static
+  // loading.
+  RelaxationReport relax(int max_steps, double tolerance, int ramp_steps = 0, const std::function<bool()>& stop = {});
   // One explicit step; returns the time step used.
   double step();
 

@@ -350,6 +350,12 @@ int wait_for(pid_t child) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// run.log of the run in `output`, or "" while it does not exist yet.
+std::string read_log_if_any(const fs::path& output) {
+  std::error_code missing;
+  return fs::exists(output / "run.log", missing) ? read_whole_file(output / "run.log") : std::string();
+}
+
 bool parses_as_csv(const fs::path& file, std::string* why) {
   std::istringstream lines(read_whole_file(file));
   std::string line;
@@ -489,6 +495,47 @@ TEST_F(CheckpointResume, KilledAtTwelveRandomMomentsLeavesEveryFileReadable) {
     EXPECT_NE(entry.path().filename().string().front(), '.') << "a resumed run clears the temporaries: " << entry.path();
   }
   expect_same_run(reference(), output);
+}
+
+// A Ctrl-C in the initial relaxation (here one that would not end: a tolerance no state meets, 1e8
+// steps allowed) ends the run in order, with status 130 and run.log saying so and how to start
+// again; before the handlers were installed ahead of the relaxation, the signal killed the process
+// with nothing said. Nothing was released, so there is no checkpoint, and --resume says so.
+TEST(CheckpointResumeRelaxation, ACtrlCInTheInitialRelaxationEndsTheRunInOrder) {
+  ScratchFolder scratch("resume_relaxation");
+  const fs::path output = scratch / "out";
+  const pid_t child = start_runout(run_arguments({"-o", output.string(), "--set", "initial.relaxation_tolerance=1e-15",
+                                                  "--set", "initial.relaxation_max_steps=100000000"}),
+                                   scratch.path());
+  // run.log's count of points and cells is written after the handlers are in place, just before
+  // the relaxation starts.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read_log_if_any(output).find(" cells of ") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // well into the relaxation
+  ::kill(child, SIGINT);
+  // A relaxation that does not stop would run for hours: 60 s, then it is killed and the test fails.
+  int status = 0;
+  const auto given_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (::waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > given_up) {
+      ::kill(child, SIGKILL);
+      wait_for(child);
+      FAIL() << "the run went on for 60 s after its SIGINT";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string log = read_log_if_any(output);
+  EXPECT_NE(log.find("interrupted in the initial relaxation, after "), std::string::npos) << log;
+  EXPECT_NE(log.find("no checkpoint: start the run again with -o " + output.string() + " --overwrite"), std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(output / "checkpoint.h5"));
+  const ProcessResult resume = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
+  EXPECT_EQ(resume.exit_status, 2) << resume.err;
+  EXPECT_NE(resume.err.find("the run stopped before its first checkpoint"), std::string::npos) << resume.err;
 }
 
 // The base's options that give a wall a holding strength (domain::Wall::holding_*): C2009's weak

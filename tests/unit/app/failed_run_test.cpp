@@ -52,5 +52,21 @@ TEST(FailedRun, ExitsWithStatus3AndKeepsTheOutputsSoFar) {
   EXPECT_TRUE(fs::is_regular_file(output / "summary.png"));
 }
 
+// A simulation that cannot go on already in the initial relaxation: a material of E = 100 Pa
+// (0.0001 MPa, the least a material file allows is far below any soil's) under its own weight
+// settles by more than its height, and a point's deformation inverts in the first relaxation steps.
+// Status 3, and run.log says why (a study points at run.log for a case that stopped), as stderr does.
+TEST(FailedRun, AFailureInTheInitialRelaxationIsToldInTheLog) {
+  ScratchFolder scratch("failed_relaxation");
+  const fs::path output = scratch / "out";
+  const ProcessResult result = run_runout({"run", test_data("sites/tiny_step").string(), "-o", output.string(), "-q",
+                                           "--set", "material.youngs_modulus_MPa=0.0001"},
+                                          scratch.path());
+  EXPECT_EQ(result.exit_status, 3) << result.err;
+  EXPECT_NE(result.err.find("error: the simulation could not go on: "), std::string::npos) << result.err;
+  const std::string log = read_whole_file(output / "run.log");
+  EXPECT_NE(log.find("simulation failed in the initial relaxation, before release: "), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace runout::app
