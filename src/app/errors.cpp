@@ -35,6 +35,16 @@ int guarded(const std::function<int()>& command) {
   }
 }
 
+std::filesystem::file_status output_path_status(const std::filesystem::path& path) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory) {
+    throw InputError("cannot use the output path " + path.string() + ": " + error.message() + " (choose another folder)");
+  }
+  // A parent that is a file (not_a_directory): nothing is there, and creating it says why.
+  return error ? std::filesystem::file_status(std::filesystem::file_type::not_found) : status;
+}
+
 void create_output_folder(const std::filesystem::path& folder) {
   std::error_code error;
   std::filesystem::create_directories(folder, error);

@@ -16,6 +16,11 @@ class InputError : public std::runtime_error {
 // system, a parent that is a file) is bad input, an InputError naming the folder and the reason.
 void create_output_folder(const std::filesystem::path& folder);
 
+// What is at an output path the user gave (-o, --resume): file_type::not_found when nothing is; a
+// path the system cannot look at (a name longer than 255 bytes, no permission on a parent) is bad
+// input, an InputError naming the path and the reason, not an exception of the standard library.
+std::filesystem::file_status output_path_status(const std::filesystem::path& path);
+
 // Runs a command, printing "error: ..." for any exception, with exit status 2 for bad input
 // (config, geometry, command line), 3 for a failed simulation and 1 for anything else.
 int guarded(const std::function<int()>& command);

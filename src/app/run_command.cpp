@@ -76,10 +76,18 @@ void remove_stale_temporaries(const fs::path& folder) {
 }
 
 void prepare_output_folder(const fs::path& folder, bool overwrite) {
-  if (fs::exists(folder) && !fs::is_directory(folder)) {
+  const fs::file_status status = output_path_status(folder);
+  if (fs::exists(status) && !fs::is_directory(status)) {
     throw InputError("output " + folder.string() + " exists and is not a folder");
   }
-  if (fs::exists(folder) && !fs::is_empty(folder)) {
+  // OUT/frames must be a folder the run can write into; checked before --overwrite removes
+  // anything, so that a run that cannot start loses no earlier outputs.
+  const fs::file_status frames = output_path_status(folder / "frames");
+  if (fs::exists(frames) && !fs::is_directory(frames)) {
+    throw InputError("output " + (folder / "frames").string() +
+                     " exists and is not a folder (the run writes its frames there): move it, or choose another -o");
+  }
+  if (fs::exists(status) && !fs::is_empty(folder)) {
     if (!overwrite) {
       throw InputError("output folder " + folder.string() +
                        " is not empty (an earlier run?): choose another -o, or add --overwrite to replace "
@@ -196,7 +204,7 @@ long debug_interrupt_step() {
 // The checkpoint of the run in `folder`, checked against the site before anything there changes:
 // a missing, damaged or foreign checkpoint stops the command (status 2), never a fresh start.
 io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteConfig& site) {
-  if (!fs::is_directory(folder)) {
+  if (!fs::is_directory(output_path_status(folder))) {
     throw InputError("cannot resume: " + folder.string() + " is not a folder (give the output folder of a run)");
   }
   const fs::path file = folder / checkpoint_name;

@@ -378,7 +378,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
   std::vector<PlannedCase> cases = plan(study, options);
   assign_ranks(cases, ranks.size());
   const fs::path folder = options.output.empty() ? fs::path("out") / study.name : fs::path(options.output);
-  if (fs::exists(folder) && !fs::is_directory(folder)) {
+  if (const fs::file_status status = output_path_status(folder); fs::exists(status) && !fs::is_directory(status)) {
     throw InputError("output " + folder.string() + " exists and is not a folder");
   }
   if (options.list) {

@@ -47,7 +47,9 @@ std::string frame_name(const char* stem, int index) {
 
 RunOutputs::RunOutputs(std::filesystem::path folder, RunProvenance provenance)
     : folder_(std::move(folder)), provenance_(std::move(provenance)), state_(std::make_unique<State>(folder_)) {
-  std::filesystem::create_directories(folder_ / "frames");
+  std::error_code error;
+  std::filesystem::create_directories(folder_ / "frames", error);
+  if (error) throw OutputError(folder_ / "frames", "cannot create the frames folder: " + error.message());
 }
 
 RunOutputs::~RunOutputs() = default;

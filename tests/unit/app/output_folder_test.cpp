@@ -112,6 +112,34 @@ TEST_F(OutputFolder, AFolderThatCannotBeCreatedIsBadInputNamedWithTheReason) {
   EXPECT_EQ(read_whole_file(scratch / "a_file"), "x\n");
 }
 
+TEST_F(OutputFolder, ANameTheSystemRefusesIsBadInputForEveryCommand) {
+  // A folder name of 300 bytes (the limit is 255: ENAMETOOLONG). fs::exists threw, status 1.
+  const std::string long_name(300, 'a');
+  const std::vector<std::vector<std::string>> commands = {
+      {"run", site, "-q", "-o", long_name},
+      {"run", site, "-q", "--resume", long_name},
+      {"study", test_data("studies/validation_ci.toml").string(), "-o", long_name, "--list"},
+  };
+  for (const auto& arguments : commands) {
+    const ProcessResult result = run_runout(arguments, scratch.path());
+    EXPECT_EQ(result.exit_status, exit_bad_input) << arguments[0] << " " << arguments[arguments.size() - 2];
+    EXPECT_NE(result.err.find("error: cannot use the output path " + long_name + ": File name too long"), std::string::npos)
+        << result.err;
+  }
+}
+
+TEST_F(OutputFolder, AFileInPlaceOfTheFramesFolderIsRefusedBeforeOverwriteRemovesAnything) {
+  ASSERT_EQ(run("0.01", false).exit_status, 0);
+  fs::remove_all(output / "frames");
+  write_whole_file(output / "frames", "not a folder\n");
+  const auto before = snapshot(output);
+  const ProcessResult result = run("0.01", true);
+  EXPECT_EQ(result.exit_status, exit_bad_input) << result.err;
+  EXPECT_NE(result.err.find("output " + (output / "frames").string() + " exists and is not a folder"), std::string::npos)
+      << result.err;
+  EXPECT_EQ(snapshot(output), before) << "the earlier run's outputs must survive a run that cannot start";
+}
+
 TEST_F(OutputFolder, WithoutOutputOptionTheRunGoesToOutSlashSiteName) {
   // --help: "Output folder (default: out/<site name>)", relative to the working folder; the site's
   // name is its folder's, tiny_step.
