@@ -120,6 +120,8 @@ const std::vector<BadOverride> bad_overrides = {
     // 0.5 s between samples is more than the site file's frame interval of 0.02 s.
     {"output.sample_interval_s=0.5", "key 'output.sample_interval_s': must be <= output.frame_interval_s"},
     {"no_equals_sign", "expected key=value"},
+    {"grid=0.05", "key 'grid': is a table, not a key: --set takes one of its keys, KEY=VALUE (grid.cell_size_m, "},
+    {"material.softening=0.2", "key 'material.softening': is a table, not a key: --set takes one of its keys, KEY=VALUE (material.softening."},
     // site.name names the output folder out/NAME: not a path, not empty (the run would land in out/).
     {"site.name=/tmp/elsewhere", "key 'site.name': \"/tmp/elsewhere\" is not allowed: it names the output folder (out/NAME)"},
     {"site.name=../up", "key 'site.name': \"../up\" is not allowed"},

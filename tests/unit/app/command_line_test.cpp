@@ -135,6 +135,28 @@ TEST(CommandLine, CheckAppliesOverrides) {
   EXPECT_NE(result.out.find("points: 288 (3 x 3 a cell)"), std::string::npos) << result.out;
 }
 
+TEST(CommandLine, SiteAfterTheOverridesIsStillTheSite) {
+  // --set took every argument up to the next option, so a SITE written after it was taken for an
+  // override and the command said "SITE is required". Each --set takes one value now.
+  ScratchFolder scratch("site_after_set");
+  const ProcessResult result = run_runout({"check", "--set", "grid.points_per_cell=3", test_data("sites/tiny_step").string(),
+                                           "--set", "output.vtk=false"},
+                                          scratch.path());
+  EXPECT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.out.find("points: 288 (3 x 3 a cell)"), std::string::npos) << result.out;
+  // Two settings after one --set: the second is named as unexpected, not read as a setting.
+  const ProcessResult two = run_runout({"check", test_data("sites/tiny_step").string(), "--set", "grid.points_per_cell=3",
+                                        "output.vtk=false"},
+                                       scratch.path());
+  EXPECT_EQ(two.exit_status, 2);
+  EXPECT_NE(two.err.find("output.vtk=false"), std::string::npos) << two.err;
+  // The same for the study's --group before STUDY.
+  const ProcessResult study = run_runout(
+      {"study", "--group", "coarse", test_data("studies/validation_ci.toml").string(), "--list", "-o", (scratch / "s").string()},
+      scratch.path());
+  EXPECT_EQ(study.exit_status, 0) << study.err;
+}
+
 TEST(CommandLine, CheckOfTheSmallestSiteUsesTheDefaults) {
   ScratchFolder scratch("check_minimal");
   const ProcessResult result = run_runout({"check", test_data("good/step_minimal").string()}, scratch.path());
