@@ -237,7 +237,8 @@ io::Checkpoint checkpoint_to_resume(const fs::path& folder, const config::SiteCo
     throw InputError("cannot resume: the site's config hash " + site.config_hash + " (" + site.file.string() +
                      " with the --set options given) is not the checkpoint's " + saved.config_hash + " (" +
                      saved.site_file + ", command: " + saved.command_line +
-                     "): resume with the same site file and --set options" + writer);
+                     "): resume with the same site file and --set options (site.name, by default the site folder's "
+                     "name, counts: a renamed or copied site folder hashes differently)" + writer);
   }
   if (checkpoint.status == io::RunStatus::finished) {
     throw InputError("nothing to resume: the run in " + folder.string() + " has finished (" + checkpoint.stop_reason +

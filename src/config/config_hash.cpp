@@ -1,6 +1,8 @@
 // The configuration hash: outputs name the configuration that made them by a digest of every
 // effective value, so that two runs with equal hashes ran the same inputs whatever the comments,
-// layout, key order, spelling (width_m or aspect_ratio) or folder of their files.
+// layout, key order, spelling (width_m or aspect_ratio) or the path of their files' folder. The
+// texts site.name (by default the folder's own name), site.description and step.material (as
+// written) are values too (docs/sites.md, "The configuration hash").
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>

@@ -209,15 +209,14 @@ class StudyReader {
           rest /= k->second.size();
         }
         study_case.overrides.insert(study_case.overrides.end(), cross_settings.begin(), cross_settings.end());
-        const auto position = [](std::size_t index, std::size_t count) {
-          const std::string number = std::to_string(index + 1);
-          return std::string(std::to_string(count).size() - number.size(), '0') + number;
-        };
+        // Positions count from 1, not zero-padded: a case keeps its id when values are added to the
+        // end of a list (padded to the count, a tenth value renamed g_1 ... g_9 to g_01 ... g_09,
+        // and the study ran them all again).
         if (!labels.empty()) {
           study_case.label = labels[z];
-          if (n_cross > 1) study_case.label += "_" + position(c, n_cross);
+          if (n_cross > 1) study_case.label += "_" + std::to_string(c + 1);
         } else {
-          study_case.label = position(z * n_cross + c, n_zip * n_cross);
+          study_case.label = std::to_string(z * n_cross + c + 1);
         }
         study_case.id = group_name + "_" + study_case.label;
         static const std::regex allowed(R"([A-Za-z0-9._-]{1,140})");

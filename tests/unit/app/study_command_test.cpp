@@ -244,6 +244,22 @@ TEST(Study, CommandLineSetReplacesTheCasesValueOfAKeyInEitherSpelling) {
   }
 }
 
+// Unlabelled cases are numbered from 1 without padding, so that a value added to the end of a list
+// leaves the earlier cases their ids (and the study keeps them): with ten values, g_1 ... g_10.
+TEST(Study, PositionsAreNumberedSoThatAddingAValueKeepsTheIds) {
+  ScratchFolder scratch("study_numbers");
+  std::string sizes;
+  for (int k = 0; k < 10; ++k) sizes += (k ? ", " : "") + std::to_string(0.05 + 0.001 * k);
+  write_whole_file(scratch / "ten.toml", "[study]\nname = \"ten\"\nsite = \"" + test_data("sites/tiny_step").string() +
+                                             "\"\n[[group]]\nname = \"g\"\n[group.zip]\n\"grid.cell_size_m\" = [" + sizes + "]\n");
+  const auto listed = run_runout({"study", (scratch / "ten.toml").string(), "--list", "-o", (scratch / "out").string()},
+                                 scratch.path());
+  ASSERT_EQ(listed.exit_status, 0) << listed.err;
+  EXPECT_NE(listed.out.find("  g_1  "), std::string::npos) << listed.out;
+  EXPECT_NE(listed.out.find("  g_10  "), std::string::npos) << listed.out;
+  EXPECT_EQ(listed.out.find("g_01"), std::string::npos) << listed.out;
+}
+
 struct BadStudy {
   std::string name;
   std::string text;           // the study file
