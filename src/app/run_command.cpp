@@ -436,13 +436,16 @@ int run(const RunOptions& options) {
   // and frame, so that a resumed run goes on exactly as the uninterrupted one.
   if (recorder.samples().back().step != simulation.n_steps()) recorder.sample(simulation, simulation.time_step_estimate());
   if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder, output.vtk);
-  if (status == exit_ok) save_checkpoint(io::RunStatus::finished, stop_reason);
   const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const metrics::Summary summary = recorder.summary(simulation, stop_reason);
   outputs.write_metrics(summary, relaxation, wall_time, simulation);
   if (output.summary_png) outputs.write_summary_figure(simulation, recorder, summary);
   const std::string text = summary_text(summary, wall_time);
   outputs.log(text);
+  // The finished checkpoint last: a run killed before it still has its last periodic checkpoint,
+  // which --resume takes to write the end again, where one killed after a finished checkpoint but
+  // before metrics.json would be neither resumable nor done.
+  if (status == exit_ok) save_checkpoint(io::RunStatus::finished, stop_reason);
   if (options.print_summary) std::cout << "runout: " << site.name << " -> " << folder.string() << "\n" << text;
   if (status == exit_simulation_failed) std::cerr << "error: " << stop_reason << "\n";
   if (status == exit_interrupted && options.print_summary && !options.quiet) {
