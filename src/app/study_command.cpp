@@ -417,6 +417,10 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     if (state == CaseState::resumable) {
       run.resume = case_folder.string();
     } else {
+      // A case run again starts without the costs of its earlier run, which cases.csv would
+      // otherwise list beside the new run's numbers until it ends.
+      std::error_code ignored;
+      fs::remove(case_folder / "study_case.json", ignored);
       run.output = case_folder.string();
       run.overwrite = true;
     }
