@@ -10,7 +10,10 @@ namespace runout {
 double equivalent_shear_rate(const Sym3& d_eps, double dt) {
   const double mean = d_eps.trace() / 3.0;
   const Sym3 deviator{d_eps.xx - mean, d_eps.zz - mean, d_eps.xz, d_eps.yy - mean};
-  return std::sqrt(2.0 * contract(deviator, deviator)) / dt;
+  const double strain = std::sqrt(2.0 * contract(deviator, deviator));
+  // A step of no length has no rate (and strain / 0 would make the angle NaN, which every
+  // return's test fails silently): the static angle.
+  return dt > 0.0 ? strain / dt : 0.0;
 }
 
 double inertial_fraction(const InertialFriction& inertial, double shear_rate, double pressure, double density) {

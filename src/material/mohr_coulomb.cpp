@@ -541,6 +541,10 @@ void validate_strength(double cohesion, double friction_angle, double dilatancy_
 
 void validate(const MohrCoulomb& model) {
   validate(LinearElastic{model.youngs_modulus, model.poisson_ratio});
+  // The cut-off's truncation dissipates only for nu >= 0 (docs/theory.md, "Tension cut-off", (3)):
+  // at nu < 0 a return to the cut-off can raise the elastic energy. The site files allow [0, 0.5).
+  require(model.poisson_ratio >= 0.0, "Poisson's ratio must be >= 0 for Mohr-Coulomb (its tension cut-off)",
+          model.poisson_ratio);
   validate_strength(model.cohesion, model.friction_angle, model.dilatancy_angle, model.poisson_ratio, "initial");
   validate_strength(model.residual_cohesion, model.residual_friction_angle, model.residual_dilatancy_angle,
                     model.poisson_ratio, "residual");

@@ -53,7 +53,7 @@ MohrCoulomb with_inertial_friction(MohrCoulomb model, const InertialFriction& in
 // confined and within its tension cut-off. Validated: phi > 0 and no mu(I) friction beside it.
 MohrCoulomb with_nonlocal_fluidity(MohrCoulomb model, const NonlocalFluidity& nonlocal);
 
-// Throws std::invalid_argument naming the parameter unless E > 0, -1 < nu < 0.5, c >= 0,
+// Throws std::invalid_argument naming the parameter unless E > 0, 0 <= nu < 0.5, c >= 0,
 // 0 <= phi < pi/2, 0 <= psi <= phi, (1 + 2 nu) sin(psi) < 1 - 2 nu, c > 0 or phi > 0 (initial and
 // residual alike), t >= 0 and the softening strain is finite. update() never throws: call this
 // once, where materials are built.

@@ -75,6 +75,11 @@ TEST(InertialFriction, InertialNumberAndItsLimits) {
   EXPECT_NEAR(equivalent_shear_rate({0.0, 0.0, 0.5 * 2e-3, 0.0}, 1e-4), 20.0, 1e-12);
   EXPECT_NEAR(equivalent_shear_rate({1e-3, -1e-3, 0.0, 0.0}, 1e-4), 20.0, 1e-12);
   EXPECT_NEAR(equivalent_shear_rate({1e-3, 1e-3, 0.0, 1e-3}, 1e-4), 0.0, 1e-12);
+  // An in-plane compaction of plane strain (d_eps_yy = 0) is a 3-D deviator: e = d (1, 1, -2) / 3,
+  // sqrt(2 e : e) = d sqrt(2 x 6 / 9) = 2 d / sqrt(3) (docs/theory.md).
+  EXPECT_NEAR(equivalent_shear_rate({-1e-3, -1e-3, 0.0, 0.0}, 1e-4), 2.0 * 1e-3 / std::sqrt(3.0) / 1e-4, 1e-9);
+  // A step of no length: no rate (not inf, which made the angle NaN).
+  EXPECT_EQ(equivalent_shear_rate({0.0, 0.0, 1e-6, 0.0}, 0.0), 0.0);
   // The angle at a fraction: the initial and residual tan(phi) both rise by friction_rise x it.
   const MohrCoulomb softening = with_inertial_friction(with_softening(sand(), 1.0, 25.0 * degree, 0.0, 0.1), beads);
   const MohrCoulomb at_half = at_inertial_fraction(softening, 0.5);

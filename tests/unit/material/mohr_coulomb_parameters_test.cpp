@@ -73,6 +73,11 @@ TEST(MohrCoulombParameters, ValidationNamesTheFault) {
   m.dilatancy_angle = m.residual_dilatancy_angle = degrees(20.0);  // (1 + 0.6) sin 20 = 0.547 > 0.4
   EXPECT_NE(invalid(m).find("1 - 2 nu"), std::string::npos);
   m = good;
+  // nu < 0: the cut-off's truncation would create energy (sigma : C^-1 (trial - sigma) = -0.17
+  // J/m3 for a return to the cut-off at nu = -0.3; docs/theory.md, "Tension cut-off", (3)).
+  m.poisson_ratio = -0.3;
+  EXPECT_NE(invalid(m).find("Poisson's ratio must be >= 0"), std::string::npos);
+  m = good;
   m.tension_cutoff = -1.0;
   EXPECT_NE(invalid(m).find("tension"), std::string::npos);
   m = good;
