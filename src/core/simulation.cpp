@@ -675,6 +675,7 @@ SimulationState Simulation::state_without_points() const {
           transfer_dissipation_,
           total_mass_,
           initial_volume_,
+          energy_scale_,
           {},
           boundaries_.walls()};
 }
@@ -721,6 +722,9 @@ void Simulation::restore(const SimulationState& state) {
   transfer_dissipation_ = state.transfer_dissipation;
   recording_ = true;
   set_release_references();
+  // As summed at release, in the seeding order: the points' order and number have changed since,
+  // and a sum in another order can differ in its last bits (the guard's threshold with it).
+  energy_scale_ = state.energy_scale;
 }
 
 domain::Wall& Simulation::wall(const std::string& name) {

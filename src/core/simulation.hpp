@@ -57,6 +57,7 @@ struct SimulationState {
   double transfer_dissipation = 0.0;
   double total_mass = 0.0;        // kg/m, summed at release in the seeding order
   double initial_volume = 0.0;    // m2, likewise
+  double energy_scale = 0.0;      // J/m, the energy guard's scale at release (set_release_references), likewise
   Points points;
   std::vector<WallState> walls;
 };

@@ -399,6 +399,7 @@ void write_root(hid_t file, const Checkpoint& checkpoint) {
   set_real(file, "transfer_dissipation_J_m", state.transfer_dissipation);
   set_real(file, "total_mass_kg_m", state.total_mass);
   set_real(file, "initial_volume_m2", state.initial_volume);
+  set_real(file, "energy_scale_J_m", state.energy_scale);
 }
 
 // ---- reading ----------------------------------------------------------------------------------
@@ -714,6 +715,7 @@ Checkpoint read_content(const Reader& reader, hid_t file) {
   state.transfer_dissipation = reader.real(file, "/", "transfer_dissipation_J_m");
   state.total_mass = reader.real(file, "/", "total_mass_kg_m");
   state.initial_volume = reader.real(file, "/", "initial_volume_m2");
+  state.energy_scale = reader.real(file, "/", "energy_scale_J_m");
   state.points = read_points(reader, file);
   state.walls = read_walls(reader, file);
   checkpoint.samples = read_samples(reader, file, checkpoint);

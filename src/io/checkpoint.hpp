@@ -21,7 +21,7 @@
 namespace runout::io {
 
 // Version of the layout of docs/checkpoint.md; read_checkpoint refuses any other.
-inline constexpr int checkpoint_format_version = 4;  // 2: the points' opening; 3: J for F; 4: walls' holding strength
+inline constexpr int checkpoint_format_version = 4;  // 2: the points' opening; 3: J for F; 4: walls' holding strength, energy scale
 
 // Why the checkpoint was written; only `running` and `interrupted` ones can be resumed.
 enum class RunStatus {

@@ -66,6 +66,7 @@ Checkpoint example_checkpoint(int n_points) {
   state.transfer_dissipation = -marker(10, 0, 0);
   state.total_mass = 12345.678;
   state.initial_volume = 0.1125;
+  state.energy_scale = 37.5 + 3.0 * std::numeric_limits<double>::epsilon();
   auto& points = state.points;
   for (int p = 0; p < n_points; ++p) {
     points.x.emplace_back(marker(1, p, 0), marker(1, p, 1));
@@ -158,6 +159,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_TRUE(same_bits(s.transfer_dissipation, t.transfer_dissipation));
   EXPECT_TRUE(same_bits(s.total_mass, t.total_mass));
   EXPECT_TRUE(same_bits(s.initial_volume, t.initial_volume));
+  EXPECT_TRUE(same_bits(s.energy_scale, t.energy_scale));
   ASSERT_EQ(s.points.size(), t.points.size());
   ASSERT_EQ(t.points.x_start.size(), t.points.size());
   ASSERT_EQ(t.points.material.size(), t.points.size());

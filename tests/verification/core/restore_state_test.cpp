@@ -4,6 +4,9 @@
 // is the uninterrupted run itself, an independent execution path (no restore).
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+
 #include "core/simulation.hpp"
 #include "verification/core/lab_scene.hpp"
 
@@ -90,6 +93,10 @@ TEST(RestoreState, ResumedRunEqualsUninterruptedRunBitwiseWhenPointsSplit) {
     EXPECT_EQ(a.sigma[p].xx, b.sigma[p].xx) << "point " << p;
   }
   EXPECT_EQ(resumed.energies().residual, uninterrupted.energies().residual);
+  // The energy guard's scale is the one summed at release, not one summed again over the split and
+  // reordered points (which may differ in its last bits).
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(resumed.state().energy_scale),
+            std::bit_cast<std::uint64_t>(uninterrupted.state().energy_scale));
 }
 
 TEST(RestoreState, StateOfAnotherSceneIsRefused) {
