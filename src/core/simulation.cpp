@@ -407,7 +407,18 @@ double Simulation::step() {
   if (!recording_) throw std::logic_error("Simulation::step() before form_initial_state()");
   const geometry::ThreadCountScope threads(threads_);
   boundaries_.update_active(time_);
-  const double dt = advance(false, nullptr, n_steps_);
+  // A step a guard stops leaves the state as it was before it: the points are committed only once
+  // the guards pass, but the walls' accounts and the grid's mass error are written on the way.
+  const std::vector<WallState> walls_before = boundaries_.walls();
+  const double grid_mass_error_before = grid_mass_error_;
+  double dt = 0.0;
+  try {
+    dt = advance(false, nullptr, n_steps_);
+  } catch (const SimulationError&) {
+    boundaries_.walls() = walls_before;
+    grid_mass_error_ = grid_mass_error_before;
+    throw;
+  }
   time_ += dt;
   ++n_steps_;
   return dt;

@@ -99,6 +99,49 @@ TEST(RestoreState, ResumedRunEqualsUninterruptedRunBitwiseWhenPointsSplit) {
             std::bit_cast<std::uint64_t>(uninterrupted.state().energy_scale));
 }
 
+// A step that a guard stops leaves the whole state as it was before it (core's guarantee, which
+// the failed run's checkpoint relies on: docs/checkpoint.md), the walls' accounts and the grid's
+// mass error included: the step collapse's block with a forced step five times the stable one
+// (h / c_p = 1.7 ms here; 8.5 ms), linear shape functions and PIC, which a guard stops within a
+// few steps. The reference is the state() taken before the failing step.
+TEST(RestoreState, AStepAGuardStopsLeavesTheStateAsBeforeIt) {
+  domain::Scene scene = collapsing_block();
+  scene.grid.shape = config::ShapeFunction::linear;
+  scene.config.solver.transfer = config::VelocityTransfer::pic;
+  scene.config.solver.debug_time_step = 8.5e-3;
+  core::Simulation simulation(scene);
+  simulation.form_initial_state();
+  core::SimulationState before = simulation.state();
+  bool stopped = false;
+  for (int k = 0; k < 2000 && !stopped; ++k) {
+    before = simulation.state();
+    try {
+      simulation.step();
+    } catch (const core::SimulationError&) {
+      stopped = true;
+    }
+  }
+  ASSERT_TRUE(stopped) << "no guard stopped the run: the test checks nothing";
+  const core::SimulationState after = simulation.state();
+  const auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+  EXPECT_EQ(after.n_steps, before.n_steps);
+  EXPECT_TRUE(same(after.time, before.time));
+  EXPECT_TRUE(same(after.grid_mass_error, before.grid_mass_error));
+  EXPECT_TRUE(same(after.internal_work, before.internal_work));
+  EXPECT_TRUE(same(after.transfer_dissipation, before.transfer_dissipation));
+  ASSERT_EQ(after.walls.size(), before.walls.size());
+  for (std::size_t w = 0; w < after.walls.size(); ++w) {
+    EXPECT_TRUE(same(after.walls[w].normal_force, before.walls[w].normal_force)) << after.walls[w].wall.name;
+    EXPECT_TRUE(same(after.walls[w].dissipated, before.walls[w].dissipated)) << after.walls[w].wall.name;
+    EXPECT_TRUE(same(after.walls[w].work, before.walls[w].work)) << after.walls[w].wall.name;
+  }
+  ASSERT_EQ(after.points.size(), before.points.size());
+  for (std::size_t p = 0; p < after.points.size(); ++p) {
+    EXPECT_EQ(after.points.x[p], before.points.x[p]) << "point " << p;
+    EXPECT_EQ(after.points.v[p], before.points.v[p]) << "point " << p;
+  }
+}
+
 TEST(RestoreState, StateOfAnotherSceneIsRefused) {
   const domain::Scene scene = collapsing_block();
   core::Simulation simulation(scene);
