@@ -150,7 +150,7 @@ void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metri
   const auto& points = simulation.points();
   const std::size_t n = points.size();
   std::vector<double> positions(2 * n), velocity(2 * n), displacement(2 * n), stress(4 * n), plastic_strain(n),
-      opening(n), volume(n), pressure(n);
+      opening(n), volume(n), mass(n), pressure(n);
   std::vector<std::int32_t> material(n), flowing(n), id(n);
   const double flowing_speed = recorder.flowing_speed();
   for (std::size_t p = 0; p < n; ++p) {
@@ -168,6 +168,7 @@ void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metri
     plastic_strain[p] = points.eps_p[p];
     opening[p] = points.opening[p];
     volume[p] = points.volume(p);
+    mass[p] = points.mass[p];
     pressure[p] = -s.trace() / 3.0;
     material[p] = points.material[p];
     id[p] = points.id[p];
@@ -179,7 +180,8 @@ void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metri
   write_points_vtp(folder_ / points_file, positions,
                    {vector_xz_field("velocity", velocity), vector_xz_field("displacement", displacement),
                     plane_strain_tensor_field("effective_stress", stress), scalar_field("plastic_strain", plastic_strain),
-                    scalar_field("opening", opening), scalar_field("volume", volume), scalar_field("mean_pressure", pressure)},
+                    scalar_field("opening", opening), scalar_field("volume", volume), scalar_field("mass", mass),
+                    scalar_field("mean_pressure", pressure)},
                    {{"id", id}, {"material", material}, {"flowing", flowing}}, provenance);
 
   const auto& grid = simulation.grid();

@@ -76,7 +76,8 @@ double arrest_time(const std::vector<double>& times, const std::vector<double>& 
   const std::size_t n = times.size();
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
   // Scan backwards: a sample is still when the front gets less than `advance` ahead of it within
-  // `window` after it. The farthest front over that window comes from a deque of the samples in
+  // `window` after it, the next sample always counted (sampled more sparsely than the window, every
+  // sample would otherwise be still for want of a later one in its window, and t_fin the first). The farthest front over that window comes from a deque of the samples in
   // it that no earlier sample of the window outruns: later samples towards the back, each with a
   // larger front than those before it, the farthest at the back. The arrest is the first sample of
   // the final run of still samples: a front that still creeps counts as arrested once it creeps
@@ -85,7 +86,7 @@ double arrest_time(const std::vector<double>& times, const std::vector<double>& 
   std::size_t first_still = n;
   std::size_t window_end = n;  // one past the last sample inside the current window
   for (std::size_t k = n; k-- > 0;) {
-    while (window_end > k + 1 && times[window_end - 1] - times[k] > window) {
+    while (window_end > k + 2 && times[window_end - 1] - times[k] > window) {
       if (!ahead.empty() && ahead.back() == window_end - 1) ahead.pop_back();
       --window_end;
     }

@@ -9,6 +9,7 @@ namespace runout::metrics {
 Recorder::Recorder(const core::Simulation& simulation) {
   const auto& scene = simulation.scene();
   settings_ = scene.config.metrics;
+  flow_start_ = scene.config.walls.gate_removal_time;
   H_ini_ = scene.height_initial;
   L_ini_ = scene.length_initial;
   gravity_ = scene.gravity.norm();
@@ -53,6 +54,7 @@ double Recorder::arrest_time() const {
   times.reserve(samples_.size());
   front.reserve(samples_.size());
   for (const auto& s : samples_) {
+    if (s.time < flow_start_) continue;  // held by the gate: still, but not yet released
     times.push_back(s.time);
     front.push_back(s.fronts.front);
   }

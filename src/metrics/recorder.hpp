@@ -96,6 +96,7 @@ class Recorder {
   double arrest_time() const;
   config::MetricsConfig settings_;
   double H_ini_ = 0.0, L_ini_ = 0.0, gravity_ = 9.81, t_c_ = 0.0;
+  double flow_start_ = 0.0;  // s, the gate's removal: the arrest is sought from then on (walls.gate_removal_time_s)
   double x_min_ = 0.0, bin_width_ = 0.0;
   int n_bins_ = 0;
   double z_base_ = 0.0;

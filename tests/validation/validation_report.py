@@ -107,14 +107,15 @@ ARREST_WINDOW = 0.05    # metrics.arrest_window_tc, multiple of t_c
 def arrest_time(times, front, advance, window):
     """t_fin as ARCHITECTURE.md "Front and stop" defines it (and src/metrics/deposit.cpp computes
     it since 2026-12-14): the first sample of the final run of samples from each of which the
-    front advances by less than `advance` within `window`; NaN unless still for a whole window.
+    front advances by less than `advance` within `window` (the next sample always counted); NaN
+    unless still for a whole window.
     Written again here, plainly, because cases finished by earlier revisions carry a t_fin by the
     earlier rule (no advance by `advance` until the end of the run, which a creeping front never
     meets): every case is measured alike from its timeseries.csv."""
     first_still = len(times)
     for k in range(len(times) - 1, -1, -1):
         farthest, j = front[k], k
-        while j < len(times) and times[j] - times[k] <= window:
+        while j < len(times) and (j <= k + 1 or times[j] - times[k] <= window):  # the next sample always
             farthest, j = max(farthest, front[j]), j + 1
         if farthest - front[k] >= advance:
             break

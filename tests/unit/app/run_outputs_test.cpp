@@ -287,8 +287,8 @@ TEST_F(TinyRun, PointFramesHoldEveryFieldOfEveryPoint) {
     const char* name;
     int components;
   } fields[] = {{"velocity", 3},     {"displacement", 3},  {"effective_stress", 6}, {"plastic_strain", 1}, {"opening", 1},
-                {"volume", 1},       {"mean_pressure", 1}, {"material", 1},         {"flowing", 1},
-                {"id", 1}};
+                {"volume", 1},       {"mass", 1},          {"mean_pressure", 1},    {"material", 1},
+                {"flowing", 1},      {"id", 1}};
   std::vector<vtkSmartPointer<vtkPolyData>> frames;
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
@@ -348,6 +348,14 @@ TEST_F(TinyRun, PointFramesHoldEveryFieldOfEveryPoint) {
   }
   // Seeding gives each point its exact share of the column's area (ARCHITECTURE.md, "Seeding").
   EXPECT_NEAR(total_volume, width * height, settling * width * height);
+  // Each point's mass is rho times that share, so the frame's masses sum to rho L H (rounding of
+  // 128 additions: 1e-12), in every frame (mass is carried, and split halves halve it exactly).
+  for (const auto& frame : frames) {
+    double total_mass = 0.0;
+    vtkDataArray* mass = frame->GetPointData()->GetArray("mass");
+    for (vtkIdType p = 0; p < frame->GetNumberOfPoints(); ++p) total_mass += mass->GetTuple1(p);
+    EXPECT_NEAR(total_mass, density * width * height, 1e-12 * density * width * height);
+  }
   // A column at rest carries its weight: the integral of the K0 stress sigma_zz = -rho g (H - z)
   // over the column is -rho g L H^2 / 2 = -251.1 N per metre (units: Pa m2 per m). One point at the
   // centroid of each equal sub-cell integrates a linear profile exactly (midpoint rule), so what
@@ -577,6 +585,26 @@ TEST(ShortDomain, TheRunSaysTheEndHeldTheFlow) {
   const std::string warning = "the flow reached the end of the domain";
   EXPECT_NE(result.out.find(warning), std::string::npos) << result.out;
   EXPECT_NE(read_whole_file(out / "run.log").find(warning), std::string::npos);
+}
+
+// A gate removed later than t = 0 (walls.gate_removal_time_s = 0.2 s): the column stands still
+// behind it, which the arrest and stop rules would read as a flow that has stopped (front still,
+// speeds ~1e-6 m/s): the run stopped at 0.06 s, before the gate went, with t_fin = 0 and the
+// runout 0. The arrest is sought from the gate's removal on: the run goes past it and the
+// column spreads (tiny_step at 0.5 s after a release at t = 0 runs out 0.1 m and more; here
+// 0.3 s after the gate went, at least a cell).
+TEST(DelayedGate, TheRunDoesNotStopBeforeTheGateIsRemoved) {
+  ScratchFolder scratch("delayed_gate");
+  const fs::path out = scratch.path() / "out";
+  const ProcessResult result = run_runout({"run", test_data("sites/tiny_step").string(), "-o", out.string(), "-q", "--set",
+                                           "walls.gate_removal_time_s=0.2", "--set", "solver.end_time_s=0.5", "--set",
+                                           "output.vtk=false"},
+                                          scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const json m = json::parse(read_whole_file(out / "metrics.json"));
+  EXPECT_GE(m["end_time_s"].get<double>(), 0.2) << m.dump();
+  EXPECT_GT(m["delta_L_m"].get<double>(), cell_size) << m.dump();
+  if (m["t_fin_s"].is_number()) EXPECT_GE(m["t_fin_s"].get<double>(), 0.2) << m.dump();
 }
 
 // A tall column (a = 10, H_ini = 1 m) at a coarse 25 mm. Its upper material is shortened several

@@ -67,6 +67,19 @@ TEST(ArrestTime, NotArrestedUntilStillForAWholeWindow) {
   EXPECT_TRUE(std::isnan(arrest_time({}, {}, advance, window)));
 }
 
+TEST(ArrestTime, SampledMoreSparselyThanTheWindowTheNextSampleStillCounts) {
+  // Samples every 0.02 s, a window of 0.0124 s (0.05 t_c of a column 6 cm high): no later sample
+  // lies inside any window. The front runs at U until t1 = 0.5 s and stops: the first still
+  // sample is t1 itself (from 0.48 s the next sample is 0.02 m ahead, more than `advance`). Before
+  // the next sample was counted, every sample was still and t_fin was the first, 0.
+  std::vector<double> times, front;
+  for (int k = 0; k <= 50; ++k) {
+    times.push_back(0.02 * k);
+    front.push_back(U * std::min(0.02 * k, t1));
+  }
+  EXPECT_NEAR(arrest_time(times, front, advance, 0.0124), t1, 1e-12);
+}
+
 TEST(ArrestTime, ALaterSurgeRestartsTheClock) {
   // Stopped at t1, then a second surge of 0.02 m at 1.0-1.02 s: the arrest is after the surge.
   const auto front = [](double t) {
