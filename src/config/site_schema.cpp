@@ -241,7 +241,7 @@ std::vector<SiteKey> make_site_keys() {
                          "Friction angle of the back wall at x = 0; 0 = free slip."));
   keys.push_back(real<S>("walls.gate_removal_time_s", second, bounded_by(closed(0, 1e6), "solver.end_time_s"),
                          [](auto& s) -> auto& { return s.walls.gate_removal_time; },
-                         "Time at which the gate holding the column is removed."));
+                         "Time at which the gate holding the column is removed; the arrest (t_fin, on the run's clock) is sought from then on."));
   // [grid]
   keys.push_back(real<S>("grid.cell_size_m", metre, open_closed(0, 100),
                          [](auto& s) -> auto& { return s.grid.cell_size; },
