@@ -407,8 +407,10 @@ int run(const RunOptions& options) {
           break;
         }
       }
-      if (output.vtk && t >= schedule.next_frame) {
-        outputs.write_frame(simulation, recorder);
+      // At every frame time, with or without VTK files: the deposit's profile over time
+      // (profiles.csv) is one of the run's outputs either way.
+      if (t >= schedule.next_frame) {
+        outputs.write_frame(simulation, recorder, output.vtk);
         schedule.next_frame = next_after(schedule.next_frame, output.frame_interval, t);
       }
       if (t >= end_time) break;

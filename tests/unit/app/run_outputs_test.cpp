@@ -587,6 +587,22 @@ TEST(ShortDomain, TheRunSaysTheEndHeldTheFlow) {
   EXPECT_NE(read_whole_file(out / "run.log").find(warning), std::string::npos);
 }
 
+// profiles.csv holds the deposit at every frame time whether or not VTK frames are written: the
+// run without them gives the file of the run with them, byte for byte (until 2026-12-25 it held
+// the first and last time only).
+TEST(NoVtk, ProfilesAreWrittenAtEveryFrameTimeAsWithFrames) {
+  ScratchFolder scratch("no_vtk_profiles");
+  for (const char* vtk : {"true", "false"}) {
+    const ProcessResult result = run_runout({"run", test_data("sites/tiny_step").string(), "-q", "-o",
+                                             (scratch.path() / vtk).string(), "--set", std::string("output.vtk=") + vtk},
+                                            scratch.path());
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+  }
+  EXPECT_EQ(read_whole_file(scratch.path() / "false" / "profiles.csv"), read_whole_file(scratch.path() / "true" / "profiles.csv"));
+  EXPECT_TRUE(fs::exists(scratch.path() / "true" / "frames" / "points_0001.vtp"));
+  EXPECT_FALSE(fs::exists(scratch.path() / "false" / "frames" / "points_0001.vtp"));
+}
+
 // A gate removed later than t = 0 (walls.gate_removal_time_s = 0.2 s): the column stands still
 // behind it, which the arrest and stop rules would read as a flow that has stopped (front still,
 // speeds ~1e-6 m/s): the run stopped at 0.06 s, before the gate went, with t_fin = 0 and the
