@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   // Each --set, --group and --case takes one value (repeat the option for more), so that a SITE
   // written after them (runout run --set solver.fbar=false SITE) stays SITE.
   run_command->add_option("--set", run.overrides, "Override a site key: KEY=VALUE, e.g. step.height_m=1.0 (repeatable)")
-      ->expected(1)->allow_extra_args(false)
+      ->expected(1)
+      ->allow_extra_args(false)
       ->take_all();
   auto* overwrite_flag = run_command->add_flag("--overwrite", run.overwrite, "Replace the outputs of an earlier run in OUT");
   run_command
@@ -57,7 +58,10 @@ int main(int argc, char** argv) {
   check_command->add_option("SITE", check.site, "Site folder (holding site.toml) or a .toml file")
       ->required()
       ->check(named);
-  check_command->add_option("--set", check.overrides, "Override a site key: KEY=VALUE (repeatable)")->expected(1)->allow_extra_args(false)->take_all();
+  check_command->add_option("--set", check.overrides, "Override a site key: KEY=VALUE (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
 
   StudyOptions study;
   auto* study_command = cli.add_subcommand(
@@ -66,12 +70,17 @@ int main(int argc, char** argv) {
       ->required()
       ->check(named);
   study_command->add_option("-o,--output", study.output, "Output folder (default: out/<study name>)")->check(named);
-  study_command->add_option("--group", study.groups, "Run only this group (repeatable)")->expected(1)->allow_extra_args(false)->take_all();
+  study_command->add_option("--group", study.groups, "Run only this group (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
   study_command->add_option("--case", study.cases, "Run only this case, by its id as --list prints it (repeatable)")
-      ->expected(1)->allow_extra_args(false)
+      ->expected(1)
+      ->allow_extra_args(false)
       ->take_all();
   study_command->add_option("--set", study.overrides, "Override a site key in every case: KEY=VALUE (repeatable)")
-      ->expected(1)->allow_extra_args(false)
+      ->expected(1)
+      ->allow_extra_args(false)
       ->take_all();
   study_command->add_flag("--list", study.list, "Print the cases, their ranks, costs and state; run nothing");
 

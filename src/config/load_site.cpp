@@ -750,25 +750,18 @@ SiteConfig load_site(const std::filesystem::path& site, const std::vector<std::s
     const auto* material_key = schema::find_material_key(override.path);
     if (!site_key && !material_key) {
       // A table's name (--set grid=0.01): say so, with the keys it holds.
-      std::vector<std::string> in_table;
-      for (const auto& path : key_paths(schema::site_keys())) {
+      std::vector<std::string> candidates = key_paths(schema::site_keys());
+      for (const auto& path : key_paths(schema::material_keys())) candidates.push_back(path);
+      std::string in_table;  // the keys directly under override.path, when it names a table
+      for (const auto& path : candidates) {
         if (path.rfind(override.path + ".", 0) == 0 && path.find('.', override.path.size() + 1) == std::string::npos) {
-          in_table.push_back(path);
-        }
-      }
-      for (const auto& path : key_paths(schema::material_keys())) {
-        if (path.rfind(override.path + ".", 0) == 0 && path.find('.', override.path.size() + 1) == std::string::npos) {
-          in_table.push_back(path);
+          in_table += (in_table.empty() ? "" : ", ") + path;
         }
       }
       if (!in_table.empty()) {
-        std::string keys;
-        for (const auto& path : in_table) keys += (keys.empty() ? "" : ", ") + path;
         throw ConfigError(override_source, 0, override.path,
-                          "is a table, not a key: --set takes one of its keys, KEY=VALUE (" + keys + ")");
+                          "is a table, not a key: --set takes one of its keys, KEY=VALUE (" + in_table + ")");
       }
-      std::vector<std::string> candidates = key_paths(schema::site_keys());
-      for (const auto& path : key_paths(schema::material_keys())) candidates.push_back(path);
       const std::vector<std::string> matches = schema::closest_matches(override.path, candidates);
       std::string message = "unknown key" + suggestion(matches);
       const bool material_match = std::any_of(matches.begin(), matches.end(), [](const std::string& match) {
