@@ -51,7 +51,7 @@ double inverse_square_length(const NonlocalFluidity& fluidity, const StressRatio
 // stress unchanged (flow at constant volume). Where that puts the largest principal stress beyond the
 // tension cut-off t, the deviator is scaled down further, along s_tr, until it is at t: the flow
 // there is as fast as it must be to keep the stress within the cut-off (in simple shear mu at most
-// 1 + t / P). The equivalent plastic strain grows by (tau_tr - tau_new) / G. `trial` is the elastic
+// 1 + (t - c cot(phi)) / P, P including c cot(phi)). The equivalent plastic strain grows by (tau_tr - tau_new) / G. `trial` is the elastic
 // trial stress; `shear_modulus` G and `tension` t in Pa; cohesion and friction as for stress_ratio.
 // None where the trial is not confined (P <= 0) or its mean stress is beyond t: no deviator keeps it
 // within the cut-off, and the Mohr-Coulomb return (to the cut-off and its apex) takes the step.
