@@ -51,7 +51,9 @@ TEST(PartedPoint, AlonePartedPointIsHeldAtTwiceItsVolume) {
   state.points.v = {v};
   state.points.C = {lambda * Mat2::Identity()};
   const double m = density * area, D = 0.25 * h * h;
-  state.kinetic_at_release = 0.5 * m * (v.squaredNorm() + D * state.points.C[0].squaredNorm());
+  const double kinetic = 0.5 * m * (v.squaredNorm() + D * state.points.C[0].squaredNorm());
+  state.energy_scale += kinetic - state.kinetic_at_release;  // the energy guard's scale holds it too
+  state.kinetic_at_release = kinetic;
   simulation.restore(state);
 
   double largest = 0.0, separated_at = -1.0;

@@ -73,7 +73,9 @@ double kinetic_energy(const core::Points& points) {
 void set_velocities(core::Simulation& simulation, const std::vector<Vec2>& velocities) {
   core::SimulationState state = simulation.state();
   state.points.v = velocities;
-  state.kinetic_at_release = kinetic_energy(state.points);
+  const double kinetic = kinetic_energy(state.points);
+  state.energy_scale += kinetic - state.kinetic_at_release;  // the guard's scale holds it too
+  state.kinetic_at_release = kinetic;
   simulation.restore(state);
 }
 
