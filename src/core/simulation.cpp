@@ -409,13 +409,14 @@ double Simulation::step() {
   boundaries_.update_active(time_);
   // A step a guard stops leaves the state as it was before it: the points are committed only once
   // the guards pass, but the walls' accounts and the grid's mass error are written on the way.
-  const std::vector<WallState> walls_before = boundaries_.walls();
+  // (Copied into a member: the assignment reuses its storage, so the time loop allocates nothing.)
+  walls_before_step_ = boundaries_.walls();
   const double grid_mass_error_before = grid_mass_error_;
   double dt = 0.0;
   try {
     dt = advance(false, nullptr, n_steps_);
   } catch (const SimulationError&) {
-    boundaries_.walls() = walls_before;
+    boundaries_.walls() = walls_before_step_;
     grid_mass_error_ = grid_mass_error_before;
     throw;
   }

@@ -209,6 +209,7 @@ class Simulation {
   // over the nodes of reset_box_ in for_each_node's order.
   double step_transfer_loss_ = 0.0;
   std::vector<double> material_node_mass_;
+  std::vector<WallState> walls_before_step_;  // step()'s copy, put back when a guard stops the step
   double energy_scale_ = 0.0;    // total energy at release with potential above the grid's base
   double time_step_at_release_ = 0.0;
   bool recording_ = false;       // after release: energies and wall forces are accounted
