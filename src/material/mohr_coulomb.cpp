@@ -577,6 +577,34 @@ double effective_tension_cutoff(const MohrCoulomb& model, double eps_p) {
   return strength_of(model, eps_p).tension;
 }
 
+double cone_dilation(const MohrCoulomb& model, const MaterialState& before, const Sym3& d_eps,
+                     const MaterialState& after) {
+  if (model.dilatancy_angle == 0.0 && model.residual_dilatancy_angle == 0.0) return 0.0;  // the usual case
+  const double sin_psi = std::sin(strength_at(model, after.eps_p).dilatancy_angle);
+  if (sin_psi == 0.0) return 0.0;
+  const Elasticity el = elasticity_of(model);
+  // The return keeps the trial's principal axes and the order of its principal values.
+  const std::array<double, 3> trial = principal_stresses(trial_stress(el, before.sigma, d_eps));
+  const std::array<double, 3> returned = principal_stresses(after.sigma);
+  const double t = effective_tension_cutoff(model, after.eps_p);
+  const double scale =
+      std::abs(t) + std::max({std::abs(returned[0]), std::abs(returned[1]), std::abs(returned[2])});
+  int at_cut_off = 0;
+  double excess_below = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (returned[i] >= t - 1e-9 * scale) {
+      ++at_cut_off;
+    } else {
+      excess_below += trial[i] - returned[i];
+    }
+  }
+  if (at_cut_off == 0 || at_cut_off == 3) return 0.0;
+  const double middle = 2.0 * el.lambda * sin_psi;                          // B
+  const double minor = 2.0 * el.lambda * sin_psi - el.two_g * (1.0 - sin_psi);  // C < 0 (validate())
+  const double multipliers = excess_below / (at_cut_off == 1 ? middle + minor : minor);
+  return std::max(0.0, 2.0 * sin_psi * multipliers);
+}
+
 const char* to_string(ReturnRegion region) {
   switch (region) {
     case ReturnRegion::elastic: return "elastic";

@@ -95,6 +95,18 @@ MohrCoulomb at_inertial_fraction(const MohrCoulomb& model, double fraction);
 // t actually applied at eps_p: min(tension_cutoff, c cot(phi)), or tension_cutoff when phi = 0.
 double effective_tension_cutoff(const MohrCoulomb& model, double eps_p);
 
+// The plastic volume change the cone's flow took in a return, from `before` under the strain
+// increment d_eps to `after`, where `after` lies on the tension cut-off: the sum of the cone's
+// multipliers times tr(n) = 2 sin(psi) (>= 0); 0 where no principal stress is at the cut-off, where
+// all three are (the apex, reached through the cut-off planes alone), and at psi = 0. The sum is
+// unique even at the corner points, where the multipliers are not: the principal stresses below t
+// take only the cone's flows, D n = (A, B, C) at (major, middle, minor), so their excess over the
+// returned values is that sum times B + C (one value at t) or C (two at t). The rest of the step's
+// plastic volume change is the cut-off's: the opening (material.hpp; docs/theory.md, "Opening and
+// closing").
+double cone_dilation(const MohrCoulomb& model, const MaterialState& before, const Sym3& d_eps,
+                     const MaterialState& after);
+
 // Where the return mapping put the stress (docs/theory.md has the table). Principal stresses
 // sigma_1 >= sigma_2 >= sigma_3, t the effective cut-off, s* = ((1 + sin phi) t - 2 c cos phi) /
 // (1 - sin phi) the sigma_3 at which the Mohr-Coulomb plane meets sigma_1 = t.

@@ -7,7 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
+#include <ostream>
+#include <string>
 #include <numbers>
 
 namespace runout {
@@ -134,6 +139,94 @@ TEST(Opening, APointOpenedToTheLimitIsSeparatedAndCarriesNoStress) {
   const OpeningUpdate below = update_with_opening(rock, held, max_opening - 1e-3, shear);
   EXPECT_GT(std::abs(below.state.sigma.xz), 1e3);
 }
+
+// At a corner of the cone and the cut-off the cone's flow dilates (psi > 0) and the cut-off's opens;
+// only the latter is an opening. For a trial with principal axes x, z, y (no shear, so trial_i =
+// sigma_i + lambda tr(d_eps) + 2 G d_eps_i), the cut-off's multipliers follow from the principal
+// values AT the cut-off (docs/theory.md, the table of returns): Delta = trial - returned, D n13 =
+// (A, B, C), and the cone's multipliers taken out of Delta at t leave the cut-offs' stress
+// multipliers, whose plastic strain is D^-1 e_i, volumetric 1 / (3K) each. The code takes the cone's
+// share from the values below t instead (cone_dilation), so the two paths check each other.
+struct CornerCase {
+  Sym3 start;     // principal stress at the start (xx, zz, 0, yy)
+  Sym3 d_eps;     // principal strain increment (xx, zz, 0, 0)
+  ReturnRegion region;
+};
+
+void PrintTo(const CornerCase& corner, std::ostream* out) { *out << to_string(corner.region); }
+
+class CornerOpening : public ::testing::TestWithParam<CornerCase> {};
+
+TEST_P(CornerOpening, OnlyTheCutOffsFlowOpensNotTheConesDilation) {
+  const double t = 1e3;
+  const double c = 10e3;
+  const double phi = 30.0 * degree;
+  const double psi = 10.0 * degree;
+  const MohrCoulomb rock = make_mohr_coulomb(E, nu, c, phi, psi, t);
+  const CornerCase& corner = GetParam();
+  const MaterialState start{corner.start, 0.0};
+  ASSERT_EQ(update_with_tangent(rock, start, corner.d_eps).region, corner.region);
+
+  const double s_star = ((1.0 + std::sin(phi)) * t - 2.0 * c * std::cos(phi)) / (1.0 - std::sin(phi));
+  const double A = 2.0 * lambda * std::sin(psi) + 2.0 * G * (1.0 + std::sin(psi));
+  const double B = 2.0 * lambda * std::sin(psi);
+  const double C = 2.0 * lambda * std::sin(psi) - 2.0 * G * (1.0 - std::sin(psi));
+  const double volumetric = corner.d_eps.trace();
+  std::array<double, 3> trial{corner.start.xx + lambda * volumetric + 2.0 * G * corner.d_eps.xx,
+                              corner.start.zz + lambda * volumetric + 2.0 * G * corner.d_eps.zz,
+                              corner.start.yy + lambda * volumetric};
+  std::sort(trial.begin(), trial.end(), std::greater<>());
+  double cut_off_multipliers = 0.0;  // stress
+  double cone_multipliers = 0.0;     // strain
+  switch (corner.region) {
+    case ReturnRegion::tension_main_corner: {  // (t, trial_2 - gamma_a B, s*)
+      const double gamma_a = (trial[2] - s_star) / C;
+      cut_off_multipliers = trial[0] - t - gamma_a * A;
+      cone_multipliers = gamma_a;
+      break;
+    }
+    case ReturnRegion::tension_extension_corner: {  // (t, s*, s*): cones 13 and 12
+      const double d2 = trial[1] - s_star;
+      const double d3 = trial[2] - s_star;
+      const double gamma_a = (B * d2 - C * d3) / (B * B - C * C);
+      const double gamma_c = (B * d3 - C * d2) / (B * B - C * C);
+      cut_off_multipliers = trial[0] - t - A * (gamma_a + gamma_c);
+      cone_multipliers = gamma_a + gamma_c;
+      break;
+    }
+    case ReturnRegion::tension_compression_corner: {  // (t, t, s*): cones 13 and 23, D n23 = (B, A, C)
+      // Each cut-off's multiplier alone is not unique here; their sum is: the cones' sum is
+      // Delta_3 / C, and the values at t take (A + B) of it.
+      const double gammas = (trial[2] - s_star) / C;
+      cut_off_multipliers = (trial[0] - t) + (trial[1] - t) - (A + B) * gammas;
+      cone_multipliers = gammas;
+      break;
+    }
+    default: FAIL() << "not a corner of the cone and the cut-off";
+  }
+  ASSERT_GT(cut_off_multipliers, 0.0);
+  const double cut_off_opening = cut_off_multipliers / (3.0 * K);
+  const double cone_volume = 2.0 * std::sin(psi) * cone_multipliers;
+  // Strains of 1e-3 to 1e-2 through a principal decomposition: rounding of a few 1e-18; the two
+  // paths differ by the cancellation in the multipliers (stresses of 1e5 Pa, over 3K = 2.5e7 Pa):
+  // about 1e-15 of a strain. 1e-13 is far below the cone's share, so the check can fail.
+  constexpr double tolerance = 1e-13;
+  ASSERT_GT(cone_volume, 1e6 * tolerance);
+  const OpeningUpdate opened = update_with_opening(ConstitutiveModel{rock}, start, 0.0, corner.d_eps);
+  EXPECT_NEAR(opened.opening, cut_off_opening, tolerance);
+  EXPECT_NEAR(cone_dilation(rock, start, corner.d_eps, opened.state), cone_volume, tolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Corners, CornerOpening,
+    ::testing::Values(
+        // Admissible starting states (sigma_1 <= t, f_13 <= 0), stretched along z and shortened along x.
+        CornerCase{Sym3{-40e3, -40e3, 0.0, -5e3}, Sym3{-1e-3, 3.5e-3, 0.0, 0.0}, ReturnRegion::tension_main_corner},
+        CornerCase{Sym3{-35e3, -35e3, 0.0, -10e3}, Sym3{-1.5e-3, 4e-3, 0.0, 0.0},
+                   ReturnRegion::tension_compression_corner},
+        CornerCase{Sym3{-20e3, -20e3, 0.0, -35e3}, Sym3{-3e-3, 4e-3, 0.0, 0.0},
+                   ReturnRegion::tension_extension_corner}),
+    [](const ::testing::TestParamInfo<CornerCase>& info) { return std::string(to_string(info.param.region)); });
 
 }  // namespace
 }  // namespace runout
