@@ -2,7 +2,8 @@
 // `runout run` each into OUT/cases/<id>/, then OUT/cases.csv and OUT/cases.md, one row a case.
 //
 // Resumable: a case whose metrics.json exists for the same configuration (config hash) and that
-// finished (or failed, by this same revision of runout) is done and skipped; one with a checkpoint of an interrupted or killed run
+// finished (or failed, by this same revision of runout, in the time loop or before it:
+// study_case.json) is kept and skipped; one with a checkpoint of an interrupted or killed run
 // is resumed from it (docs/checkpoint.md); any other is run afresh. So the same command after a
 // Ctrl-C, a crash or a changed study goes on where it stopped and reruns only what changed.
 //
@@ -106,7 +107,30 @@ struct PlannedCase {
   bool selected = true;
 };
 
-enum class CaseState { done, resumable, fresh };
+// done: finished with this configuration; failed: failed with it (in the time loop or before it),
+// by this revision of runout, which would fail it again; both are kept.
+enum class CaseState { done, failed, resumable, fresh };
+
+// A JSON file of a case's folder, or null when it is missing or unreadable.
+nlohmann::json json_of(const fs::path& file) {
+  try {
+    std::ifstream in(file);
+    if (in) return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    // unreadable: as if missing
+  }
+  return nullptr;
+}
+
+// OUT/cases/<id>/study_case.json, written after each run of the case (record_case).
+constexpr const char* study_case_name = "study_case.json";
+
+// Whether study_case.json says the case's last run ended with `exit_status` for this configuration
+// without writing metrics.json: a failure or a Ctrl-C in the relaxation, before release.
+bool ended_before_release(const nlohmann::json& recorded, const std::string& config_hash, int exit_status) {
+  return recorded.is_object() && recorded.value("config_hash", "") == config_hash &&
+         recorded.value("exit_status", -1) == exit_status;
+}
 
 // `kept_note`, for a case kept as done: what the log says when another runout ran it (the study
 // keys its cases on the configuration alone, so a case run by other code is kept too).
@@ -129,7 +153,7 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash, std::
                        ": the same configuration, perhaps not the same code; delete " + folder.string() +
                        " to run it with this one)";
         }
-        return CaseState::done;
+        return failed ? CaseState::failed : CaseState::done;
       }
     } catch (const std::exception&) {
       // unreadable metrics: the case is run again
@@ -147,6 +171,13 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash, std::
       // damaged, or of another format version: run afresh
     }
   }
+  if (!fs::exists(metrics)) {
+    const nlohmann::json recorded = json_of(folder / study_case_name);
+    if (ended_before_release(recorded, config_hash, exit_simulation_failed) &&
+        recorded.value("git_revision", "") == git_revision()) {
+      return CaseState::failed;
+    }
+  }
   return CaseState::fresh;
 }
 
@@ -159,14 +190,17 @@ double cpu_seconds() {
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
-// OUT/cases/<id>/study_case.json: what the case cost in this study (a resumed case: this part).
-void record_costs(const fs::path& case_folder, double wall_seconds, double cpu, int rank, bool resumed) {
+// OUT/cases/<id>/study_case.json: what the case cost in this study (a resumed case: this part), how
+// its run ended, and the configuration it ran with (what cases.csv lists of a case not selected).
+void record_case(const fs::path& case_folder, double wall_seconds, double cpu, int rank, bool resumed,
+                 int exit_status, const std::string& config_hash, const std::vector<std::string>& overrides) {
   if (!fs::is_directory(case_folder)) return;  // the run stopped before it wrote anything
   char host[256] = "";
   gethostname(host, sizeof host - 1);
-  nlohmann::json json = {{"wall_time_s", wall_seconds}, {"cpu_time_s", cpu}, {"rank", rank}, {"host", host},
-                         {"resumed", resumed}};
-  io::write_text_atomically(case_folder / "study_case.json", json.dump(2) + "\n");
+  nlohmann::json json = {{"wall_time_s", wall_seconds}, {"cpu_time_s", cpu},       {"rank", rank},
+                         {"host", host},                {"resumed", resumed},      {"exit_status", exit_status},
+                         {"config_hash", config_hash},  {"git_revision", git_revision()}, {"overrides", overrides}};
+  io::write_text_atomically(case_folder / study_case_name, json.dump(2) + "\n");
 }
 
 bool contains(const std::vector<std::string>& words, const std::string& word) {
@@ -213,7 +247,10 @@ std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptio
   for (const auto& study_case : study.cases) {
     const bool selected = (options.groups.empty() || contains(options.groups, study_case.group)) &&
                           (options.cases.empty() || contains(options.cases, study_case.id));
-    PlannedCase entry{study_case, config::laid_over(study_case.overrides, options.overrides), "", 0.0, -1, selected};
+    // The command line's --set applies to the cases it runs; one not selected is the study's own
+    // (or, in the tables, what it last ran with: as_last_run).
+    PlannedCase entry{study_case, selected ? config::laid_over(study_case.overrides, options.overrides) : study_case.overrides,
+                      "", 0.0, -1, selected};
     try {
       const config::SiteConfig site = config::load_site(study.site, entry.overrides);
       const domain::Scene scene = domain::build_scene(site);
@@ -227,6 +264,22 @@ std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptio
     planned.push_back(std::move(entry));
   }
   return planned;
+}
+
+// A case not selected keeps, in the tables, the configuration it last ran with (study_case.json),
+// so that its row stays as it was (a study run group by group with a --set lists each group with it).
+void as_last_run(PlannedCase& entry, const fs::path& folder) {
+  if (entry.selected) return;
+  const nlohmann::json recorded = json_of(folder / "cases" / entry.study_case.id / study_case_name);
+  if (!recorded.is_object() || !recorded.contains("config_hash") || !recorded.contains("overrides")) return;
+  try {
+    std::string config_hash = recorded.at("config_hash").get<std::string>();
+    std::vector<std::string> overrides = recorded.at("overrides").get<std::vector<std::string>>();
+    entry.config_hash = std::move(config_hash);
+    entry.overrides = std::move(overrides);
+  } catch (const nlohmann::json::exception&) {
+    // written by hand, or damaged: the study's own configuration stands
+  }
 }
 
 // Longest processing time first: each case, costliest first, to the rank with the least work so
@@ -310,6 +363,7 @@ void write_tables(const fs::path& folder, const std::vector<PlannedCase>& cases)
     std::string status = "not run";
     std::string stop_reason;
     nlohmann::json metrics = nlohmann::json::object();
+    const nlohmann::json recorded = json_of(case_folder / study_case_name);
     try {
       std::ifstream in(case_folder / "metrics.json");
       if (in) {
@@ -319,6 +373,12 @@ void write_tables(const fs::path& folder, const std::vector<PlannedCase>& cases)
         status = !same ? "stale" : stop_reason == "interrupted"              ? "interrupted"
                                : stop_reason.rfind("simulation failed", 0) == 0 ? "failed"
                                                                                 : "finished";
+      } else if (ended_before_release(recorded, entry.config_hash, exit_simulation_failed)) {
+        status = "failed";
+        stop_reason = "simulation failed in the initial relaxation, before release (its run.log says why)";
+      } else if (ended_before_release(recorded, entry.config_hash, exit_interrupted)) {
+        status = "interrupted";
+        stop_reason = "interrupted in the initial relaxation, before release";
       }
     } catch (const std::exception&) {
       status = "unreadable";
@@ -326,13 +386,7 @@ void write_tables(const fs::path& folder, const std::vector<PlannedCase>& cases)
     csv << csv_field(entry.study_case.id) << "," << csv_field(entry.study_case.group) << ","
         << csv_field(entry.study_case.label) << "," << status << "," << csv_field(stop_reason);
     for (const auto& column : metric_columns) csv << "," << csv_field(metric_text(metrics, column));
-    std::string cpu;
-    try {
-      std::ifstream in(case_folder / "study_case.json");
-      if (in) cpu = metric_text(nlohmann::json::parse(in), "cpu_time_s");
-    } catch (const std::exception&) {
-      cpu.clear();
-    }
+    const std::string cpu = recorded.is_object() ? metric_text(recorded, "cpu_time_s") : "";
     csv << "," << cpu << "," << csv_field(joined(entry.overrides, ";")) << "\n";
     markdown << "| " << entry.study_case.id << " | " << status << " | " << metric_text(metrics, "aspect_ratio") << " | "
              << metric_text(metrics, "delta_L_m") << (reached_domain_end(metrics) ? " (the domain's end)" : "") << " | "
@@ -349,6 +403,8 @@ const char* state_name(CaseState state) {
   switch (state) {
     case CaseState::done:
       return "done";
+    case CaseState::failed:
+      return "failed";
     case CaseState::resumable:
       return "to resume";
     default:
@@ -385,6 +441,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     if (ranks.rank() == 0) print_plan(study, cases, folder);
     return exit_ok;
   }
+  for (PlannedCase& entry : cases) as_last_run(entry, folder);
   if (ranks.rank() == 0) create_output_folder(folder / "cases");
   ranks.barrier();
 
@@ -404,8 +461,10 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     const CaseState state = state_of(case_folder, entry.config_hash, &kept_note);
     std::ostringstream line;
     line << "[rank " << ranks.rank() << ", " << position << "/" << queue.size() << "] " << entry.study_case.id << ": ";
-    if (state == CaseState::done) {
-      std::cout << line.str() << "done earlier, kept" << kept_note << "\n" << std::flush;
+    if (state == CaseState::done || state == CaseState::failed) {
+      std::cout << line.str() << (state == CaseState::done ? "done earlier, kept" : "failed earlier, kept (its run.log says why)")
+                << kept_note << "\n" << std::flush;
+      if (state == CaseState::failed) status = std::max(status, exit_simulation_failed);
       continue;
     }
     RunOptions run;
@@ -420,7 +479,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
       // A case run again starts without the costs of its earlier run, which cases.csv would
       // otherwise list beside the new run's numbers until it ends.
       std::error_code ignored;
-      fs::remove(case_folder / "study_case.json", ignored);
+      fs::remove(case_folder / study_case_name, ignored);
       run.output = case_folder.string();
       run.overwrite = true;
     }
@@ -428,7 +487,8 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     const double cpu_start = cpu_seconds();
     const int case_status = run_site(run);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    record_costs(case_folder, seconds, cpu_seconds() - cpu_start, ranks.rank(), state == CaseState::resumable);
+    record_case(case_folder, seconds, cpu_seconds() - cpu_start, ranks.rank(), state == CaseState::resumable, case_status,
+                entry.config_hash, entry.overrides);
     line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
          << std::setprecision(3) << seconds << " s";
     if (reached_domain_end(case_folder)) line << "; the flow reached the end of its domain, which bounds its runout";

@@ -244,6 +244,64 @@ TEST(Study, CommandLineSetReplacesTheCasesValueOfAKeyInEitherSpelling) {
   }
 }
 
+// A case that failed stays failed in the tables and in the exit status when the study is run again
+// (docs/sites.md: 3 when some failed), whether it failed in the time loop (a step forced too large:
+// the energy guard) or before release (a material too soft for the relaxation's step: no
+// metrics.json); both are kept, not rerun, while this revision would fail them again.
+TEST(Study, AFailedCaseStaysFailedWhenTheStudyRunsAgain) {
+  ScratchFolder scratch("study_failed");
+  write_whole_file(scratch / "failing.toml",
+                   "[study]\nname = \"failing\"\nsite = \"" + test_data("sites/tiny_step").string() + "\"\n"
+                   "[[group]]\nname = \"g\"\nset = [\"output.vtk=false\"]\nlabels = [\"ok\", \"unstable\", \"soft\"]\n"
+                   "[group.zip]\n\"solver.debug_time_step_s\" = [0, 0.01, 0]\n"
+                   "\"material.youngs_modulus_MPa\" = [10, 10, 0.0001]\n");
+  const std::vector<std::string> command = {"study", (scratch / "failing.toml").string(), "-o", (scratch / "out").string()};
+  const auto first = run_runout(command, scratch.path());
+  ASSERT_EQ(first.exit_status, 3) << first.out << first.err;
+  EXPECT_FALSE(fs::exists(scratch / "out" / "cases" / "g_soft" / "metrics.json")) << "the relaxation did not fail";
+  const auto again = run_runout(command, scratch.path());
+  EXPECT_EQ(again.exit_status, 3) << again.out << again.err;
+  for (const char* id : {"g_unstable", "g_soft"}) {
+    EXPECT_NE(again.out.find(std::string(id) + ": failed earlier, kept"), std::string::npos) << again.out;
+  }
+  EXPECT_NE(again.out.find("some cases failed"), std::string::npos) << again.out;
+  const auto lines = csv_lines(scratch / "out" / "cases.csv");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_NE(lines[1].find("g_ok,g,ok,finished,"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find("g_unstable,g,unstable,failed,\"simulation failed: energy"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[3].find("g_soft,g,soft,failed,\"simulation failed in the initial relaxation"), std::string::npos)
+      << lines[3];
+  // Only the case selected decides the status: the one that finished, alone, is 0.
+  const auto ok = run_runout({"study", (scratch / "failing.toml").string(), "-o", (scratch / "out").string(), "--case", "g_ok"},
+                             scratch.path());
+  EXPECT_EQ(ok.exit_status, 0) << ok.out << ok.err;
+}
+
+// A --set with --case applies to the cases it runs; those not selected stay in the tables as they
+// ran (docs/sites.md), not "stale" and not listed with a setting they never had.
+TEST(Study, ACaseNotSelectedStaysInTheTablesAsItRan) {
+  ScratchFolder scratch("study_not_selected");
+  write_whole_file(scratch / "tiny.toml", study_text());
+  const std::vector<std::string> command = {"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string()};
+  ASSERT_EQ(run_runout(command, scratch.path()).exit_status, 0);
+  const auto before = csv_lines(scratch / "out" / "cases.csv");
+  std::vector<std::string> one_case = command;
+  one_case.insert(one_case.end(), {"--case", "size_2", "--set", "solver.end_time_s=0.1"});
+  const auto result = run_runout(one_case, scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.out << result.err;
+  const auto after = csv_lines(scratch / "out" / "cases.csv");
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t k = 1; k < after.size(); ++k) {
+    if (after[k].rfind("size_2,", 0) == 0) {
+      EXPECT_NE(after[k].find(",finished,"), std::string::npos) << after[k];
+      EXPECT_NE(after[k].find("solver.end_time_s=0.1"), std::string::npos) << after[k];
+      EXPECT_NE(after[k], before[k]);
+    } else {
+      EXPECT_EQ(after[k], before[k]) << "a case not selected changed";
+    }
+  }
+}
+
 // Unlabelled cases are numbered from 1 without padding, so that a value added to the end of a list
 // leaves the earlier cases their ids (and the study keeps them): with ten values, g_1 ... g_10.
 TEST(Study, PositionsAreNumberedSoThatAddingAValueKeepsTheIds) {
