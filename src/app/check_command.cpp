@@ -64,8 +64,12 @@ int check(const CheckOptions& options) {
             << scene.grid.points_per_cell << " a cell)\n";
   std::cout << "time step: about " << dt << " s at rest (CFL " << site.solver.cfl
             << " on the p-wave speed; it shrinks as the material speeds up)\n";
-  std::cout << "cost: at most " << n_steps << " steps to the end time " << end_time << " s, " << point_updates
-            << " point-updates (the run stops earlier once all material has stopped)\n";
+  // An estimate, not a bound: the step shrinks as the material speeds up, stretched points split,
+  // and the relaxation before release takes steps of its own; the run stops early once at rest.
+  std::cout << "cost: about " << n_steps << " steps to the end time " << end_time << " s at the step at rest, "
+            << point_updates << " point-updates (an estimate: the step shrinks as the material speeds up, "
+            << "stretched points split, and the relaxation before release comes on top; the run stops earlier "
+            << "once all material has stopped)\n";
   return exit_ok;
 }
 

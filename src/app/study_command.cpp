@@ -419,8 +419,9 @@ void print_plan(const config::StudyConfig& study, const std::vector<PlannedCase>
     if (entry.selected) total += entry.cost, ++n_selected;
   }
   std::cout << "study " << study.name << " (" << study.file.string() << "), site " << study.site.string() << ", "
-            << n_selected << " cases selected of " << cases.size() << ", at most " << std::setprecision(3) << total
-            << " point-updates in all (runs stop earlier once at rest)\n";
+            << n_selected << " cases selected of " << cases.size() << ", about " << std::setprecision(3) << total
+            << " point-updates in all (estimated at the step at rest, as `runout check` does; runs stop earlier "
+               "once at rest)\n";
   for (const auto& entry : cases) {
     if (!entry.selected) continue;
     std::cout << "  " << entry.study_case.id << "  rank " << entry.rank << "  " << std::setprecision(3) << entry.cost

@@ -638,6 +638,13 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
   if (cell_size > site.step.height) {
     throw cell_error("must be <= the column height height_m = " + format_number(site.step.height) + " m");
   }
+  // The scene rounds the cell size so that the column is a whole number of cells wide; the
+  // rounded size must fit the height too.
+  if (const double rounded = step_cell_size(site); rounded > site.step.height) {
+    throw cell_error("rounded to make the column a whole number of cells wide, L_ini / round(L_ini / cell_size_m) = " +
+                     format_number(rounded) + " m, must be <= the column height height_m = " +
+                     format_number(site.step.height) + " m");
+  }
   check_problem_size(document, site, cell);
   // C2009's weak layer is the material with the base's friction and cohesion: it needs one of the
   // two, as any Mohr-Coulomb material does (material::validate refuses c = phi = 0).
@@ -651,15 +658,15 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
                             "it a friction angle or a cohesion",
                             *schema::find_site_key("base.layer_cohesion_kPa")));
   }
-  // The lowest points lie half a point spacing above the base (h as the scene rounds it, a whole
-  // number of cells across the column): a thinner layer would hold none and weaken nothing.
+  // The lowest points lie half a row above the base (step_lowest_points_height): a thinner layer
+  // would hold none and weaken nothing.
   if (site.base.model == BaseModel::weak_layer && site.base.layer_thickness > 0.0) {
-    const double lowest_points = step_cell_size(site) / (2.0 * site.grid.points_per_cell);
+    const double lowest_points = step_lowest_points_height(site);
     if (site.base.layer_thickness < lowest_points) {
       const Entry* where = document.find("base.layer_thickness_m");
       throw ConfigError(where ? where->file : document.file, where ? where->line : 0, "base.layer_thickness_m",
-                        about("must be at least the height of the lowest points above the base, h / (2 "
-                              "points_per_cell) = " + format_number(lowest_points) +
+                        about("must be at least the height of the lowest points above the base, half a row of "
+                              "points = " + format_number(lowest_points) +
                                   " m (got " + format_number(site.base.layer_thickness) +
                                   "), or the layer holds no point; or set 0 and use base.layer_cells",
                               *schema::find_site_key("base.layer_thickness_m")));

@@ -187,6 +187,16 @@ inline double step_cells_across(const SiteConfig& site) {
 }
 inline double step_cell_size(const SiteConfig& site) { return site.step.width() / step_cells_across(site); }
 
+// The height above the base of the lowest points of the column as the seeding lays them, half a
+// row (geometry/seeding.cpp): the lattice's rows are the spacing s = h / points_per_cell apart;
+// gmsh's even mesh of the column divides its height into round(H / s) rows, taller than s where
+// H / s rounds down.
+inline double step_lowest_points_height(const SiteConfig& site) {
+  const double spacing = step_cell_size(site) / site.grid.points_per_cell;
+  if (site.grid.seeding == Seeding::lattice) return 0.5 * spacing;
+  return 0.5 * site.step.height / std::max(1.0, std::round(site.step.height / spacing));
+}
+
 // Reads SITE (a folder holding site.toml, or a .toml file) and the material files it names,
 // applies "--set key=value" overrides (dotted paths, e.g. "step.height_m=1.0" or
 // "material.friction_angle_deg=25" for the step's material), validates everything.
