@@ -25,7 +25,7 @@ void append_name(std::string& text, const std::string& name) {
 
 void append_number(std::string& text, double value) {
   char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 10);
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);  // shortest that reads back exactly
   text.append(buffer, result.ptr);
 }
 

@@ -3,9 +3,10 @@
 //
 // Format: one header line of column names, then one line a row; comma separated, '\n' line
 // ends, no trailing comma. Names holding a comma, a quote or a line break are quoted as RFC 4180
-// says. Numbers have 10 significant digits (printf's %.10g, independent of the locale), which
-// keeps 1e-10 relative precision, far below any quantity runout reports; NaN and infinities are
-// written nan, inf and -inf (what numpy, pandas and ParaView read back).
+// says. Numbers are written in the shortest form that reads back to the same double (std::to_chars,
+// independent of the locale), as run.pvd writes its times, so that a frame's time in run.pvd and
+// its rows in profiles.csv are the same text; NaN and infinities are written nan, inf and -inf
+// (what numpy, pandas and ParaView read back).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -78,7 +78,11 @@ void RunOutputs::resume(const WrittenOutputs& written, const metrics::Recorder& 
   if (!series_restored) {
     state_->series = PvdSeries(pvd_file);
     for (const auto& frame : written.frames) state_->series.add(frame.time, frame.file, frame.part);
-    if (written.frames.empty()) state_->series.write();
+    // No frames (output.vtk = false): no run.pvd, as in a run never interrupted.
+    if (written.frames.empty()) {
+      std::error_code ignored;
+      fs::remove(pvd_file, ignored);
+    }
   }
   state_->n_frames = written.n_frames;
   state_->last_frame_time = written.last_frame_time;

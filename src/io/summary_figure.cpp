@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "io/axis_ticks.hpp"
@@ -347,6 +348,26 @@ void draw_front(Canvas& canvas, const SummaryFigure& figure, const Layout& layou
   draw_axes(canvas, map, layout, "time t (s)", "x_f (m)");
 }
 
+// A line wider than `width` pixels broken at its spaces into lines that fit, the continuations
+// indented (a single word wider than the panel stays whole and is clipped); one that fits as it is.
+std::vector<std::string> wrapped(const std::string& line, const TextStyle& style, double width) {
+  if (measure_text(line, style).width <= width) return {line};
+  std::vector<std::string> lines;
+  std::string current;
+  std::istringstream words(line);
+  for (std::string word; words >> word;) {
+    const std::string longer = current.empty() ? word : current + " " + word;
+    if (!current.empty() && measure_text(longer, style).width > width) {
+      lines.push_back(current);
+      current = "  " + word;
+    } else {
+      current = longer;
+    }
+  }
+  if (!current.empty()) lines.push_back(current);
+  return lines;
+}
+
 // The legend (one line a material: initial and final swatches, name), then the key numbers.
 void draw_text_panel(Canvas& canvas, const SummaryFigure& figure, const Layout& layout) {
   canvas.clip_to(layout.text);
@@ -380,10 +401,12 @@ void draw_text_panel(Canvas& canvas, const SummaryFigure& figure, const Layout& 
   if (!ids.empty()) {
     y -= 0.4 * line_height;
   }
-  for (const auto& line : figure.text_lines) {
-    draw_text(canvas, line, layout.text.left, y, style);
-    if (!next_line()) {
-      return;
+  for (const auto& text_line : figure.text_lines) {
+    for (const auto& line : wrapped(text_line, style, layout.text.right - layout.text.left)) {
+      draw_text(canvas, line, layout.text.left, y, style);
+      if (!next_line()) {
+        return;
+      }
     }
   }
 }

@@ -181,6 +181,32 @@ TEST_F(CheckpointResume, InterruptedTwiceAndResumedEndsAsTheUninterruptedRun) {
   EXPECT_NE(provenance["resumed_from"].get<std::string>().find("step 222"), std::string::npos) << provenance;
 }
 
+// With output.vtk = false a run writes no frames and no run.pvd (docs/sites.md); resumed, it
+// writes none either, rather than a collection of no datasets that ParaView opens to nothing. Its
+// CSV files end as those of the same run uninterrupted.
+TEST(CheckpointResumeWithoutFrames, AResumedRunWithoutVtkWritesNoRunPvd) {
+  ScratchFolder scratch("resume_without_vtk");
+  std::vector<std::string> no_vtk = {"--set", "output.vtk=false"};
+  std::vector<std::string> whole_arguments = no_vtk;
+  whole_arguments.insert(whole_arguments.end(), {"-o", (scratch / "whole").string()});
+  ASSERT_EQ(run_runout(run_arguments(whole_arguments), scratch.path()).exit_status, 0);
+  EXPECT_FALSE(fs::exists(scratch / "whole" / "run.pvd"));
+  std::vector<std::string> cut_arguments = no_vtk;
+  cut_arguments.insert(cut_arguments.end(), {"-o", (scratch / "cut").string()});
+  {
+    const InterruptAtStep interrupt(101);
+    ASSERT_EQ(run_runout(run_arguments(cut_arguments), scratch.path()).exit_status, 130);
+  }
+  std::vector<std::string> resume_arguments = no_vtk;
+  resume_arguments.insert(resume_arguments.end(), {"--resume", (scratch / "cut").string()});
+  const ProcessResult resumed = run_runout(run_arguments(resume_arguments), scratch.path());
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  EXPECT_FALSE(fs::exists(scratch / "cut" / "run.pvd"));
+  for (const char* file : {"timeseries.csv", "profiles.csv"}) {
+    EXPECT_EQ(read_whole_file(scratch / "whole" / file), read_whole_file(scratch / "cut" / file)) << file;
+  }
+}
+
 TEST_F(CheckpointResume, ResumingWithoutACheckpointIsRefusedAndChangesNothing) {
   ScratchFolder scratch("resume_missing");
   const fs::path output = scratch / "out";

@@ -511,8 +511,8 @@ TEST_F(TinyRun, TablesHaveTheirColumnsAndDescribeTheColumnAtRelease) {
     EXPECT_GT(series.rows[k][step], series.rows[k - 1][step]) << "row " << k;
   }
   const json m = metrics();
-  // %.10g in the table: 10 significant digits.
-  EXPECT_NEAR(series.rows.back()[time], m["end_time_s"].get<double>(), 1e-10);
+  // The table's numbers read back to the doubles written (shortest round-trip form).
+  EXPECT_EQ(series.rows.back()[time], m["end_time_s"].get<double>());
   EXPECT_EQ(series.rows.back()[step], m["n_steps"].get<double>());
   const auto& release = series.rows.front();
   EXPECT_EQ(release[series.column("max_speed_m_s")], 0.0);  // velocities zeroed at release
@@ -537,6 +537,23 @@ TEST_F(TinyRun, TablesHaveTheirColumnsAndDescribeTheColumnAtRelease) {
     area += row[2] * cell_size;
   }
   EXPECT_NEAR(area, width * height, settling * width * height);
+  // Each frame's time in run.pvd is, as text, the time of its rows in profiles.csv: a script can
+  // join the two on it.
+  std::set<std::string> profile_times;
+  {
+    std::ifstream in(output() / "profiles.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) profile_times.insert(line.substr(0, line.find(',')));
+  }
+  const std::string pvd = read_whole_file(output() / "run.pvd");
+  const std::regex timestep("timestep=\"([^\"]*)\"");
+  std::set<std::string> frame_times;
+  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), timestep); it != std::sregex_iterator(); ++it) {
+    frame_times.insert((*it)[1].str());
+  }
+  EXPECT_EQ(frame_times.size(), 4u);
+  EXPECT_EQ(profile_times, frame_times);
 }
 
 TEST_F(TinyRun, EveryOutputNamesTheConfigHash) {

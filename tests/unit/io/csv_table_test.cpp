@@ -37,12 +37,12 @@ std::vector<double> parse_numbers(const std::string& line) {
   return values;
 }
 
-TEST(CsvTable, RoundTripsTheNumbersToTenSignificantDigits) {
+TEST(CsvTable, RoundTripsTheNumbersExactly) {
   TemporaryFolder folder;
   const auto file = folder / "timeseries.csv";
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<std::vector<double>> rows{{0.0, 1.0 / 3.0, -2.5e6},
-                                              {0.0025, 1e-12, 123456789.0123},
+                                              {0.05006400071699686, 1e-12, 123456789.0123},
                                               {std::nan(""), inf, -inf}};
   write_csv_atomically(file, {"time_s", "front_m", "kinetic_J_m"}, rows);
   const auto lines = split_lines(read_whole_file(file));
@@ -51,13 +51,12 @@ TEST(CsvTable, RoundTripsTheNumbersToTenSignificantDigits) {
   for (std::size_t i = 0; i < 2; ++i) {
     const auto values = parse_numbers(lines[i + 1]);
     ASSERT_EQ(values.size(), 3u);
-    for (std::size_t j = 0; j < 3; ++j) {
-      // Ten significant digits: the relative rounding error is at most half a unit in the
-      // tenth digit, 5e-10 (and zero prints exactly).
-      EXPECT_NEAR(values[j], rows[i][j], 5e-10 * std::abs(rows[i][j])) << "row " << i << " column " << j;
-    }
+    // strtod of the shortest round-trip form gives the double back bit for bit.
+    for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(values[j], rows[i][j]) << "row " << i << " column " << j;
   }
-  EXPECT_EQ(lines[1], "0,0.3333333333,-2500000");  // %.10g spelling, no trailing zeros
+  // The shortest spelling, no trailing zeros; a frame time as run.pvd writes it (to_chars).
+  EXPECT_EQ(lines[1], "0,0.3333333333333333,-2500000");
+  EXPECT_EQ(lines[2], "0.05006400071699686,1e-12,123456789.0123");
   EXPECT_EQ(lines[3], "nan,inf,-inf");
   const auto special = parse_numbers(lines[3]);
   EXPECT_TRUE(std::isnan(special[0]));

@@ -182,6 +182,47 @@ TEST(SummaryFigure, TheTitleIsAtTheTop) {
   EXPECT_EQ(dark_pixels_in_top_band(figure), 0);  // the band holds nothing else
 }
 
+// Dark (text) pixels in the text panel, which layout_for puts at x in [0.60, 0.975] of the width and
+// y in [0.03, 0.37] of the height (from the bottom).
+Blob dark_text(const RgbImage& image) {
+  Blob blob;
+  for (int y = static_cast<int>(0.03 * image.height()); y < static_cast<int>(0.37 * image.height()); ++y) {
+    for (int x = static_cast<int>(0.60 * image.width()); x < image.width(); ++x) {
+      const Rgb c = image.at(x, y);
+      if (c.r < 100 && c.g < 100 && c.b < 100) {
+        ++blob.n;
+        blob.x_max = std::max(blob.x_max, x);
+        blob.y_min = std::min(blob.y_min, y);
+        blob.y_max = std::max(blob.y_max, y);
+      }
+    }
+  }
+  return blob;
+}
+
+// A line wider than the text panel (as "bounded by the domain's end (x = ..., reached at t = ...)"
+// is) is broken onto further lines rather than cut at the panel's edge.
+TEST(SummaryFigure, ALineWiderThanThePanelIsBrokenNotCut) {
+  TemporaryFolder folder;
+  SummaryFigure one_line = two_blocks();
+  one_line.material_names.clear();
+  write_summary_png(folder / "short.png", one_line);
+  SummaryFigure long_line = one_line;
+  long_line.text_lines = {"runout 6.0 m, bounded by the domain's end (x = 0.321 m, reached at t = 0.203 s), "
+                          "and enough words after it to take up at least two more lines of the panel, "
+                          "which is about a third of the figure's width"};
+  write_summary_png(folder / "long.png", long_line);
+  const Blob short_text = dark_text(read_png(folder / "short.png"));
+  const Blob long_text = dark_text(read_png(folder / "long.png"));
+  ASSERT_GT(short_text.n, 0);
+  ASSERT_GT(long_text.n, 0);
+  // The same lines but one broken in three or more: the text is taller than the short one's by two
+  // line spacings (1.45 font sizes; the font is 15 px at 1200 x 800, 11 px here: 16 px), so by more
+  // than 24 px with room for the glyphs' own heights. Cut at the panel's edge instead, it would be
+  // as tall as the short one (measured: 49 against 47 px).
+  EXPECT_GT(long_text.height(), short_text.height() + 24);
+}
+
 TEST(SummaryFigure, InconsistentInputIsRefused) {
   TemporaryFolder folder;
   const auto target = folder / "summary.png";
