@@ -45,9 +45,13 @@ bool segments_touch(const Point2& a, const Point2& b, const Point2& c, const Poi
          (o3 == 0.0 && within_segment_box(c, d, a)) || (o4 == 0.0 && within_segment_box(c, d, b));
 }
 
-// Edges a-b and b-c meet at b; they overlap beyond b when the path folds straight back.
+// Edges a-b and b-c meet at b; they overlap beyond b when the path folds straight back. Straight
+// within rounding: a vertex given in decimals (1.23333333333333 for 1 + 0.7 / 3) lies a few ulps
+// off the line it folds back along, a spike of no width that the exact test let through.
 bool adjacent_edges_overlap(const Point2& a, const Point2& b, const Point2& c) {
-  return orientation(a, b, c) == 0.0 && (a - b).dot(c - b) > 0.0;
+  const Point2 back = a - b;
+  const Point2 on = c - b;
+  return std::abs(cross(back, on)) <= 1e-12 * back.norm() * on.norm() && back.dot(on) > 0.0;
 }
 
 std::string edge_name(std::size_t edge, std::size_t n_vertices) {

@@ -313,6 +313,10 @@ std::vector<Seed> seed_with_gmsh(const Polygon& ccw_zone, double spacing) {
 
 std::vector<Seed> seed_lattice(const Polygon& zone, double spacing) {
   const BoundingBox box = bounding_box(zone);
+  // A lattice point on the zone's edge counts where a point a hair beside it, in a direction no
+  // edge of a lattice-aligned or decimal polygon runs in, lies: of two zones that share an edge
+  // exactly one takes the points on it (the closed test alone gave them to both).
+  const Point2 nudge = 1e-9 * spacing * Point2{1.0, 0.6180339887498949};
   // Lattice point i sits at (i + 1/2) spacing; keep the indices whose points fall in the box.
   const auto first = [spacing](double low) { return static_cast<long long>(std::ceil(low / spacing - 0.5)); };
   const auto last = [spacing](double high) {
@@ -324,7 +328,7 @@ std::vector<Seed> seed_lattice(const Polygon& zone, double spacing) {
     for (long long i = first(box.min.x()); i <= last(box.max.x()); ++i) {
       const Point2 position{(static_cast<double>(i) + 0.5) * spacing,
                             (static_cast<double>(j) + 0.5) * spacing};
-      if (contains(zone, position)) seeds.push_back({position, cell_area});
+      if (contains(zone, position + nudge)) seeds.push_back({position, cell_area});
     }
   }
   if (seeds.empty()) {

@@ -99,10 +99,6 @@ std::optional<double> parse_number(std::string_view text) {
   return value;
 }
 
-void append_unless_repeated(std::vector<Point2>& points, const Point2& point) {
-  if (points.empty() || points.back() != point) points.push_back(point);
-}
-
 // Chainage and elevation need metres on the ground: refuse degrees and other linear units.
 void require_metric_crs(OGRSpatialReferenceH crs, const std::filesystem::path& file) {
   if (!crs) return;  // no CRS declared: metres assumed
@@ -123,6 +119,29 @@ void require_metric_crs(OGRSpatialReferenceH crs, const std::filesystem::path& f
                                  std::string(unit_name ? unit_name : "unknown") +
                                  "; runout needs metres: reproject the file");
   }
+  // A compound CRS (horizontal + vertical) names the elevations' unit too: feet would be read as
+  // metres without it.
+  if (OSRIsCompound(crs) || OSRIsVertical(crs)) {
+    char* vertical_unit = nullptr;
+    const double metres_per_vertical_unit = OSRGetTargetLinearUnits(crs, "VERT_CS", &vertical_unit);
+    if (std::abs(metres_per_vertical_unit - 1.0) > 1e-12) {
+      throw TerrainError(file, "elevations of " + name + " are in " +
+                                   std::string(vertical_unit ? vertical_unit : "an unknown unit") +
+                                   "; runout needs metres: convert the heights");
+    }
+  }
+}
+
+// A section is z as a function of x: each point right of the one before. `where` names the point.
+void require_increasing_x(const std::vector<Point2>& points, const Point2& next, const std::filesystem::path& file,
+                          const std::string& where) {
+  if (points.empty() || next.x() > points.back().x()) return;
+  std::ostringstream text;
+  text.precision(12);
+  text << where << ": x = " << next.x() << " does not increase on the point before (x = " << points.back().x()
+       << (next.x() == points.back().x() ? ", a vertical step" : "")
+       << "); a section runs left to right with x increasing (reverse the file's order if it runs the other way)";
+  throw TerrainError(file, text.str());
 }
 
 Dataset open_dataset(const std::filesystem::path& file, unsigned flags, const char* const* drivers,
@@ -178,7 +197,10 @@ Polyline read_csv_profile(const std::filesystem::path& file) {
         throw TerrainError(file, line + ": column " + column + " holds '" + text + "', not a number");
       coordinates[k] = *value;
     }
-    append_unless_repeated(points, {coordinates[0], coordinates[1]});
+    const Point2 point{coordinates[0], coordinates[1]};
+    if (!points.empty() && points.back() == point) continue;  // a repeated point
+    require_increasing_x(points, point, file, line);
+    points.push_back(point);
   }
   if (points.size() < 2) {
     throw TerrainError(
@@ -232,7 +254,10 @@ Polyline read_line_string_profile(const std::filesystem::path& file) {
         if (i > 0) chainage += std::hypot(x - previous_x, y - previous_y);
         previous_x = x;
         previous_y = y;
-        append_unless_repeated(points, {chainage, z});
+        const Point2 point{chainage, z};
+        if (!points.empty() && points.back() == point) continue;  // a repeated vertex
+        require_increasing_x(points, point, file, which + ": vertex " + std::to_string(i + 1));
+        points.push_back(point);
       }
       if (points.size() < 2) throw TerrainError(file, which + " has fewer than 2 distinct vertices");
       return Polyline{std::move(points)};

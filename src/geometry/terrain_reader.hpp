@@ -31,10 +31,12 @@ class TerrainError : public GeometryError {
 //   distance from the first vertex) as its x and the elevation as its z. The layer's CRS must be
 //   projected in metres (or absent, then metres are assumed); geographic coordinates (degrees,
 //   which GeoJSON files without a "crs" member are by definition) are refused, as are 2-D lines
-//   (sample a DEM along those with sample_dem_along_line). Elevations are taken as metres.
-// Consecutive repeated points are dropped. Throws TerrainError naming the file and the fault
-// (missing, unreadable, wrong columns with the columns found, a bad number with its line, no
-// LineString, no elevations, fewer than 2 points).
+//   (sample a DEM along those with sample_dem_along_line). Elevations are taken as metres; a
+//   compound CRS whose vertical part is in another unit (feet) is refused.
+// Consecutive repeated points are dropped; x (or chainage) must then increase from point to point:
+// a section is z as a function of x. Throws TerrainError naming the file and the fault (missing,
+// unreadable, wrong columns with the columns found, a bad number with its line, x not increasing
+// with its line or vertex, no LineString, no elevations, fewer than 2 points).
 Polyline read_polyline(const std::filesystem::path& file);
 
 // Samples band 1 of a DEM (GeoTIFF, or any raster GDAL reads) along a map polyline given in the

@@ -101,6 +101,12 @@ TEST(Polygon, ValidationNamesTheFault) {
   expect_invalid({{0, 0}, {2, 0}, {2, 2}, {2, 1}, {0, 2}}, "self-intersecting");   // folds back along x = 2
   expect_invalid({{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}}, "self-intersecting");  // touches the base at (2,0)
   expect_invalid({{0, 0}, {1, 0}, {2, 0}}, "self-intersecting");                  // collinear: folds back
+  // A spike of no width as a user types it: up the line of slope 7/3 from (0.4, 1.23333333333333),
+  // 14 digits of 1 + 0.7 / 3, which lies 1e-15 off the line, and back down it to (0.3, 1). The exact
+  // tests accepted it (the rounding puts the folded edges on no common point).
+  expect_invalid({{0, 0}, {1, 0}, {1, 1}, {0.4, 1.23333333333333}, {0.6, 1.7}, {0.3, 1}, {0, 1}}, "self-intersecting");
+  // A real spike, 1e-3 wide at its base, stays a polygon.
+  EXPECT_NO_THROW(validate(Polygon{{{0, 0}, {1, 0}, {1, 1}, {0.301, 1}, {0.6, 1.7}, {0.3, 1}, {0, 1}}}));
   expect_invalid({{0, 0}, {1, 0}, {1, 0}, {0, 1}}, "repeats vertex 2");
   expect_invalid({{0, 0}, {1, 0}, {0, std::nan("")}}, "non-finite");
   EXPECT_NO_THROW(validate(arvel_slide_mass()));

@@ -90,6 +90,26 @@ TEST(Seeding, LatticeRectangleGivesTheSameLattice) {
   expect_regular_lattice(seed_polygon(column, 0.00625, SeedMethod::lattice));
 }
 
+// Two zones sharing the edge x = 0.55, on which a column of lattice points (spacing 0.1, points at
+// (i + 1/2) 0.1) lies exactly: each point goes to one zone, so the pair holds the lattice of their
+// union, 10 x 10 points of 0.01 m2, area 1 m2, none twice.
+TEST(Seeding, LatticeZonesSharingAnEdgeShareNoPoint) {
+  const Polygon left{{{0, 0}, {0.55, 0}, {0.55, 1}, {0, 1}}};
+  const Polygon right{{{0.55, 0}, {1, 0}, {1, 1}, {0.55, 1}}};
+  std::vector<Seed> seeds = seed_polygon(left, 0.1, SeedMethod::lattice);
+  const std::vector<Seed> more = seed_polygon(right, 0.1, SeedMethod::lattice);
+  seeds.insert(seeds.end(), more.begin(), more.end());
+  std::set<std::pair<long, long>> cells;
+  double total_area = 0.0;
+  for (const Seed& seed : seeds) {
+    cells.insert({std::lround(seed.position.x() / 0.1 - 0.5), std::lround(seed.position.y() / 0.1 - 0.5)});
+    total_area += seed.area;
+  }
+  EXPECT_EQ(seeds.size(), 100u);
+  EXPECT_EQ(cells.size(), 100u);
+  EXPECT_NEAR(total_area, 1.0, 1e-12);  // 100 areas of 0.01: rounding only
+}
+
 TEST(Seeding, GmshParallelogramIsTransfinite) {
   // (0,0) (3,0) (4,2) (1,2) at spacing 1: edges 3, sqrt5 -> round 2, 3, sqrt5 -> 2, so a 3 x 2
   // transfinite mesh of equal parallelograms of area 6 / 6 = 1, centred at

@@ -80,6 +80,11 @@ TEST_F(TerrainReader, CsvErrorsNameTheFileAndTheFault) {
   expect_terrain_error([&] { read_polyline(wrong_columns); }, wrong_columns, "chainage, elevation");
   const auto bad_number = write("bad.csv", "x,z\n0,1\n1,2\n2,abc\n");
   expect_terrain_error([&] { read_polyline(bad_number); }, bad_number, "line 4");
+  // x must increase: a section digitised right to left, or one that steps straight up.
+  const auto backwards = write("backwards.csv", "x,z\n0,10\n5,8\n3,7\n");
+  expect_terrain_error([&] { read_polyline(backwards); }, backwards, "line 4: x = 3 does not increase");
+  const auto step = write("step.csv", "x,z\n0,10\n5,8\n5,6\n9,5\n");
+  expect_terrain_error([&] { read_polyline(step); }, step, "line 4: x = 5 does not increase on the point before (x = 5, a vertical step)");
   const auto one_point = write("one.csv", "x,z\n0,1\n");
   expect_terrain_error([&] { read_polyline(one_point); }, one_point, "at least 2");
   const auto missing = folder_ / "absent.csv";
@@ -122,6 +127,17 @@ TEST_F(TerrainReader, GeoJsonErrorsNameTheFileAndTheFault) {
   expect_terrain_error([&] { read_polyline(degrees); }, degrees, "geographic");
   const auto points_only = write("points.geojson", geojson(lv95_crs, a_point));
   expect_terrain_error([&] { read_polyline(points_only); }, points_only, "no LineString");
+  // Horizontal metres (UTM 18N) but heights in US survey feet (NAVD88 height (ftUS)): refused.
+  const auto feet = write("feet.geojson",
+                          geojson(R"("crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs,crs:EPSG::26918,crs:EPSG::6360"}})",
+                                  R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString",
+                                      "coordinates": [[500000, 4500000, 100], [500010, 4500000, 90]]}})"));
+  expect_terrain_error([&] { read_polyline(feet); }, feet, "elevations of");
+  // A vertex straight above the one before: a vertical step, no z(x).
+  const auto cliff = write("cliff.geojson", geojson(lv95_crs, R"({"type": "Feature", "properties": {},
+      "geometry": {"type": "LineString", "coordinates": [[2600000, 1200000, 500], [2600010, 1200000, 490],
+      [2600010, 1200000, 470]]}})"));
+  expect_terrain_error([&] { read_polyline(cliff); }, cliff, "vertex 3: x = 10 does not increase");
   const auto garbage = write("garbage.geojson", "this is not json");
   expect_terrain_error([&] { read_polyline(garbage); }, garbage, "cannot be read");
 }

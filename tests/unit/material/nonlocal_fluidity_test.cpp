@@ -135,7 +135,8 @@ TEST(NonlocalFluidity, StressRatioLocalFluidityAndLength) {
   EXPECT_EQ(local_fluidity(beads, ratio, density), 0.0);  // below mu_s
   const StressRatio fast = stress_ratio({-1e3, -1e3, 700.0, -1e3}, cohesion, phi);
   EXPECT_NEAR(local_fluidity(beads, fast, density), rate_scale(1e3) * (fast.mu - 0.5) / fast.mu, 1e-9);
-  // xi = A d / sqrt(|mu - mu_s|), and at most 10 A d.
+  // xi = A d / sqrt(|mu - mu_s|), and at most 10 A d. The inverse squares are of order 1e4-1e6
+  // per m2 (A d = 0.48 mm): 1e-6 is below 1e-10 of them, rounding of the few operations on each side.
   const double length = beads.amplitude * beads.grain_diameter;
   EXPECT_NEAR(inverse_square_length(beads, fast), (fast.mu - 0.5) / (length * length), 1e-6);
   const StressRatio at_static = stress_ratio({-1e3, -1e3, 0.5 * confinement(1e3), -1e3}, cohesion, phi);
