@@ -414,7 +414,8 @@ std::vector<MaterialKey> make_material_keys() {
   keys.push_back(real<M>("material.softening.residual_dilatancy_angle_deg", degree,
                          bounded_by(closed(0, 89), "material.softening.residual_friction_angle_deg"),
                          [](auto& m) -> auto& { return m.residual_dilatancy_angle; },
-                         "Dilatancy angle after softening, at most the residual friction angle."));
+                         "Dilatancy angle after softening, at most the residual friction angle; 0 when not "
+                         "given (the dilation dies out as the material softens to the critical state)."));
   keys.push_back(with_presence(real<M>("material.softening.plastic_strain", dimensionless, open_closed(0, 10),
                                        [](auto& m) -> auto& { return m.softening_plastic_strain; },
                                        "Equivalent plastic strain at which the residual values are reached."),

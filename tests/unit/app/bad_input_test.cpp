@@ -126,6 +126,9 @@ const std::vector<BadOverride> bad_overrides = {
     {"site.name=/tmp/elsewhere", "key 'site.name': \"/tmp/elsewhere\" is not allowed: it names the output folder (out/NAME)"},
     {"site.name=../up", "key 'site.name': \"../up\" is not allowed"},
     {"site.name=", "key 'site.name': \"\" is not allowed"},
+    // The column is 0.2 m wide in cells of 0.05 m: the domain must reach 0.3 m (0.3 itself passes).
+    {"step.domain_length_m=0.25", "key 'step.domain_length_m': must leave at least two cells beyond the column, "
+                                  "L_ini + 2 h = 0.2 + 2 x 0.05 = 0.3 m (got 0.25)"},
 };
 
 void PrintTo(const BadOverride& bad, std::ostream* stream) { *stream << "--set " << bad.setting; }
