@@ -34,7 +34,7 @@ foreach(layer unit verification validation regression)
       add_dependencies(${target} runout)
     elseif(module STREQUAL "io")
       target_link_libraries(${target} PRIVATE runout_io VTK::CommonCore VTK::CommonDataModel VTK::IOXML
-                            nlohmann_json::nlohmann_json HDF5::HDF5 MPI::MPI_C)
+                            VTK::IOImage nlohmann_json::nlohmann_json HDF5::HDF5 MPI::MPI_C)  # IOImage: an independent PNG reader
     else()
       target_link_libraries(${target} PRIVATE runout_${module})
     endif()
