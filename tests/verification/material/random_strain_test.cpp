@@ -54,9 +54,11 @@ void run_history(const test::MaterialParameters& parameters, unsigned seed, int 
     require(std::isfinite(next.sigma.xx) && std::isfinite(next.sigma.zz) && std::isfinite(next.sigma.xz) &&
               std::isfinite(next.sigma.yy) && std::isfinite(next.eps_p) && result.tangent.allFinite(),
             "finite");
-    require(yield_function(model, next) <= 1e-10 * scale, "admissible");
-    // sigma_1 <= t; the slack is the rounding of recomputing eigenvalues from the tensor.
+    // Admissible by the test's own strength (parameters.at) and eigenvalues, not the code's
+    // yield_function: the cone f_13 <= 0 ...
     const test::Eigen3 returned = test::eigen_decomposition(next.sigma);
+    require(strength.f(returned.values, 0, 2) <= 1e-10 * scale, "admissible");
+    // ... and sigma_1 <= t; the slack is the rounding of recomputing eigenvalues from the tensor.
     require(returned.values[0] <= strength.tension + 1e-12 * (scale + std::abs(strength.tension)), "cut-off");
     require(next.eps_p >= state.eps_p, "eps_p grows");
     // Coaxial and in the trial's principal order: V^T sigma V diagonal, its diagonal descending.

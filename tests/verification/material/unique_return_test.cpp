@@ -105,7 +105,8 @@ TEST(UniqueReturn, RegionsTileStressSpaceForValidMaterials) {
     const double cutoff = 2e4 * unit_interval(rng);
     const MohrCoulomb model = make_mohr_coulomb(1e7, nu, 1e4, phi, psi, cutoff);
     const test::Hooke hooke{1e7, nu};
-    const test::Strength strength{1e4, phi, psi, effective_tension_cutoff(model, 0.0)};
+    // t = min(cut-off, c cot(phi)) by the test's own rule, not the code's effective_tension_cutoff.
+    const test::Strength strength{1e4, phi, psi, std::min(cutoff, 1e4 / std::tan(phi))};
     // Trials around the surface, over three decades of size.
     const double scale = 1e4 * std::pow(10.0, -1.0 + 2.5 * unit_interval(rng));
     Eigen::Vector3d trial = scale * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)) +
