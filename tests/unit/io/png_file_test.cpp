@@ -19,14 +19,20 @@ namespace {
 using testing::read_whole_file;
 using testing::TemporaryFolder;
 
-TEST(PngFile, APatternRoundTripsExactly) {
-  TemporaryFolder folder;
+// 7 x 5 pixels, red rising to the right, green upwards: no symmetry hides a flip or a swap.
+RgbImage pattern() {
   RgbImage image(7, 5, Rgb{255, 255, 255});
   for (int y = 0; y < 5; ++y) {
     for (int x = 0; x < 7; ++x) {
       image.set(x, y, Rgb{static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(50 * y), 7});
     }
   }
+  return image;
+}
+
+TEST(PngFile, APatternRoundTripsExactly) {
+  TemporaryFolder folder;
+  const RgbImage image = pattern();
   write_png_atomically(folder / "pattern.png", image);
   EXPECT_EQ(read_whole_file(folder / "pattern.png").substr(1, 3), "PNG");  // the PNG signature
   const RgbImage read = read_png(folder / "pattern.png");
@@ -42,12 +48,7 @@ TEST(PngFile, APatternRoundTripsExactly) {
 // the round trip above, not this).
 TEST(PngFile, VtksReaderSeesThePatternWritten) {
   TemporaryFolder folder;
-  RgbImage image(7, 5, Rgb{255, 255, 255});
-  for (int y = 0; y < 5; ++y) {
-    for (int x = 0; x < 7; ++x) {
-      image.set(x, y, Rgb{static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(50 * y), 7});
-    }
-  }
+  const RgbImage image = pattern();
   write_png_atomically(folder / "pattern.png", image);
   vtkNew<vtkPNGReader> reader;
   reader->SetFileName((folder / "pattern.png").c_str());
