@@ -118,6 +118,7 @@ void Boundaries::fold(Grid& grid, double dt) {
     auto& step = steps_[w];
     std::fill(step.in_contact.begin(), step.in_contact.end(), 0);
     step.contacts.clear();
+    step.stopped.clear();
     if (!state.active) continue;
     const int axis = state.wall.axis;
     const int side = state.wall.material_side;
@@ -226,6 +227,11 @@ void Boundaries::fold_momentum(Grid& grid) const {
       }
     }
   }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    if (!walls_[w].active) continue;
+    const int tangent = 1 - walls_[w].wall.axis;
+    for (const int node : steps_[w].stopped) grid.momentum[node][tangent] = 0.0;
+  }
 }
 
 // Where a wall holds the material with at most its strength: the velocities of the free-slip fold
@@ -326,7 +332,10 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
         }
         if (shares <= 0.0) continue;
       }
+      // A node the friction brings to (or keeps at) rest is stuck: MUSL's remap holds it there too.
+      const auto stuck = [&](double v_tangent, double impulse) { return impulse > 0.0 && v_tangent == 0.0; };
       slow_down(grid.velocity[wall_node][tangent], friction * share[0] / shares, 0.5 * grid.mass[wall_node]);
+      if (stuck(grid.velocity[wall_node][tangent], friction * share[0])) steps_[w].stopped.push_back(wall_node);
       for (int k = 1; k <= GridGeometry::ghost; ++k) {
         if (share[k] <= 0.0) continue;
         const int inside = contact.nodes[GridGeometry::ghost + k].node;
@@ -334,6 +343,9 @@ void Boundaries::apply_wall_velocities(Grid& grid, double dt, bool record) {
         const double before = grid.velocity[inside][tangent];
         slow_down(grid.velocity[inside][tangent], friction * share[k] / shares, grid.mass[inside]);
         grid.velocity[ghost_node][tangent] += grid.velocity[inside][tangent] - before;
+        if (stuck(grid.velocity[inside][tangent], friction * share[k])) {
+          steps_[w].stopped.insert(steps_[w].stopped.end(), {inside, ghost_node});
+        }
       }
     }
     if (dt > 0.0) state.normal_force = total_push / dt;

@@ -42,7 +42,9 @@ class Boundaries {
   // material's momentum after this step's force, p + dt f, points into the wall) and folds the
   // image's mass, momentum and force onto the real nodes, writing the image into the ghosts.
   void fold(Grid& grid, double dt);
-  // MUSL's second transfer: the same image for the momentum only, where fold() found contact.
+  // MUSL's second transfer: the same image for the momentum only, where fold() found contact; the
+  // nodes Coulomb friction held at rest (apply_wall_velocities) are held so again, as the nodes of
+  // a no-slip wall are.
   void fold_momentum(Grid& grid) const;
   // After the velocities v = (p + dt f) / m: moving walls, friction on the contact walls, the wall
   // forces, and (when `record`) the kinetic energy each wall removed.
@@ -72,6 +74,8 @@ class Boundaries {
     std::vector<char> in_contact;     // along the wall (index + ghost)
     std::vector<Contact> contacts;
     std::vector<double> held;         // along the wall: the share of the no-slip image (hold)
+    std::vector<int> stopped;         // nodes whose tangential velocity the friction holds at rest
+                                      // this step (and their ghosts), held so in MUSL's remap too
   };
   double hold(Grid& grid, const Contact& contact, int tangent, double limit) const;
   template <class Quantity>

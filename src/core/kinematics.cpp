@@ -59,7 +59,11 @@ Mat2 logarithm_of_stretch(const Mat2& U) {
 
 ObjectiveIncrement objective_increment(const Mat2& dF) {
   const PolarDecomposition polar = polar_decompose(dF);
-  return {polar.rotation, Sym3::from_in_plane(logarithm_of_stretch(polar.stretch), 0.0)};
+  // ln DU is the strain in the frame at the start of the step; the stress it is added to has been
+  // turned into the frame at its end (DR sigma DR^T), so the strain is turned with it:
+  // DR ln(DU) DR^T = ln DV, DF = DV DR.
+  const Mat2 log_stretch = logarithm_of_stretch(polar.stretch);
+  return {polar.rotation, Sym3::from_in_plane(polar.rotation * log_stretch * polar.rotation.transpose(), 0.0)};
 }
 
 Mat2 fbar(const Mat2& dF, double cell_average_J) {

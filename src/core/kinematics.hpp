@@ -1,9 +1,10 @@
 #pragma once
 // Incremental kinematics of the objective stress update (Crosta et al. 2009, eqs. 6-8):
 // the step's deformation gradient DF = I + dt grad(v) is split as DF = DR DU; the stress is turned
-// with the material by DR (eq. 6), the strain increment is ln DU (eq. 7 has DU - I, the same to
-// first order; docs/theory.md says why the logarithm), and the material model takes it from there
-// (eq. 8 on). Plane strain: 2x2 in-plane tensors, yy along for the ride.
+// with the material by DR (eq. 6), the strain increment is ln DU turned the same way, DR ln(DU)
+// DR^T = ln DV, so that both lie in the frame at the step's end (eq. 7 has DU - I, the same to
+// first order; docs/theory.md says why the logarithm and why the turn), and the material model
+// takes it from there (eq. 8 on). Plane strain: 2x2 in-plane tensors, yy along for the ride.
 #include "material/tensor.hpp"
 
 namespace runout {
@@ -25,7 +26,8 @@ Mat2 logarithm_of_stretch(const Mat2& U);
 
 struct ObjectiveIncrement {
   Mat2 rotation;  // DR: turn the stress of the last step by it before the update
-  Sym3 d_eps;     // ln DU (Hencky), tensor shear, yy = 0 (plane strain): tr = ln det DF
+  Sym3 d_eps;     // ln DV = DR ln(DU) DR^T (Hencky, in the step's end frame), tensor shear, yy = 0
+                  // (plane strain): tr = ln det DF
 };
 ObjectiveIncrement objective_increment(const Mat2& dF);
 

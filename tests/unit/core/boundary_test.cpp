@@ -92,6 +92,29 @@ TEST(CoulombBase, NormalReactionSharesTheImpulseByNode) {
   EXPECT_NEAR(base.grid.velocity[base.inside].y(), -0.95 / 2.1, round_off);
 }
 
+// MUSL's remap of the same column (its second transfer maps the updated points' momenta afresh:
+// here the masses and velocities above again). Where the friction held the wall node at rest it
+// stays at rest in the remap, as a Dirichlet node does (mu = 5: the 6.0 of tangential impulse it
+// may take exceeds the 2 its real half carries); where the friction only slowed it (mu = 0.5) the
+// remap keeps what the points bring, the doubled wall node's 2 x (1 x 2) = 4.
+TEST(CoulombBase, MuslsRemapKeepsANodeTheFrictionHoldsAtRest) {
+  for (const double friction : {5.0, 0.5}) {
+    domain::Wall wall = BaseColumn::coulomb_base(false);
+    wall.friction_coefficient = friction;
+    BaseColumn base(wall);
+    const bool held = friction == 5.0;
+    ASSERT_EQ(base.grid.velocity[base.wall].x() == 0.0, held);
+    const int nodes[3] = {base.ghost, base.wall, base.inside};
+    for (int node = 0; node < base.geometry.n_nodes(); ++node) base.grid.momentum[node] = Vec2::Zero();
+    for (int k = 0; k < 3; ++k) base.grid.momentum[nodes[k]] = base.masses[k] * base.velocities[k];
+    base.boundaries.fold_momentum(base.grid);
+    EXPECT_NEAR(base.grid.momentum[base.wall].x(), held ? 0.0 : 4.0, round_off) << "mu " << friction;
+    EXPECT_NEAR(base.grid.momentum[base.wall].y(), 0.0, round_off);  // the normal constraint, either way
+    // The node inside keeps its folded tangential momentum, 2 x 2 + 0.1 x 2.
+    EXPECT_NEAR(base.grid.momentum[base.inside].x(), 4.2, round_off) << "mu " << friction;
+  }
+}
+
 // C2009's no-slip base on the same column. Free-slip image (the fold): j = 1 gets the ghost's
 // tangential momentum 0.2, so v_f = 2 on all three nodes. The no-slip image would give v_n = 0 on
 // the wall node, 2 - 2 (0.2) / 2.1 = 2 - 0.4/2.1 on j = 1 and minus that on the ghost, taking

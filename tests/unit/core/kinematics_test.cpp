@@ -52,9 +52,12 @@ TEST(Kinematics, SimpleShearHasTheKnownStretch) {
   f << 1.0, g, 0.0, 1.0;
   const double root = std::sqrt(4.0 + g * g);
   const double a = std::asinh(0.5 * g);
+  // The increment is in the frame at the step's end, ln V = (1/2) ln B with B = F F^T = [1 + g^2 g;
+  // g 1], which is C = F^T F = [1 g; g 1 + g^2] with its diagonal swapped: ln V has ln U's xz and its
+  // xx and zz exchanged. (Left in the start frame, ln U, the normal strains had the wrong signs.)
   const ObjectiveIncrement increment = objective_increment(f);
-  EXPECT_NEAR(increment.d_eps.xx, -g * a / root, 1e-15);
-  EXPECT_NEAR(increment.d_eps.zz, g * a / root, 1e-15);
+  EXPECT_NEAR(increment.d_eps.xx, g * a / root, 1e-15);
+  EXPECT_NEAR(increment.d_eps.zz, -g * a / root, 1e-15);
   EXPECT_NEAR(increment.d_eps.xz, 2.0 * a / root, 1e-15);
   EXPECT_EQ(increment.d_eps.yy, 0.0);
   EXPECT_NEAR(std::atan2(increment.rotation(1, 0), increment.rotation(0, 0)), std::atan(-g / 2.0), 1e-15);
@@ -81,23 +84,59 @@ TEST(Kinematics, RigidRotationGivesNoStrainAndTurnsTheStress) {
   EXPECT_NEAR(eighth.xz, -50.0, 1e-12);
 }
 
-TEST(Kinematics, StretchIncrementIsTheStrain) {
-  // dF = R diag(1 + a, 1 + b): d_eps = (ln(1 + a), ln(1 + b), 0), whatever R (to the rounding of
-  // the polar decomposition, 1e-15). Without the rotation a strain of 1e-10 keeps its digits: the
-  // logarithm is taken by log1p, to 1e-25.
+TEST(Kinematics, StretchIncrementIsTheStrainAlongTheTurnedAxes) {
+  // dF = R diag(1 + a, 1 + b): the material is stretched along its own axes, which R then turns,
+  // so in the frame at the step's end (where the turned stress lies) the strain is R diag(ln(1 + a),
+  // ln(1 + b)) R^T: xx = c^2 la + s^2 lb, zz = s^2 la + c^2 lb, xz = c s (la - lb), with c, s the
+  // cosine and sine of R's angle (to the rounding of the polar decomposition, 1e-15). Without the
+  // rotation a strain of 1e-10 keeps its digits: the logarithm is taken by log1p, to 1e-25.
   Mat2 stretch = Mat2::Zero();
   stretch(0, 0) = 1.0 + 2e-3;
   stretch(1, 1) = 1.0 - 5e-3;
-  const ObjectiveIncrement increment = objective_increment(rotation_by(-1.1) * stretch);
-  EXPECT_NEAR(increment.d_eps.xx, std::log1p(2e-3), 1e-15);
-  EXPECT_NEAR(increment.d_eps.zz, std::log1p(-5e-3), 1e-15);
-  EXPECT_NEAR(increment.d_eps.xz, 0.0, 1e-15);
+  const double angle = -1.1;
+  const double c = std::cos(angle), s = std::sin(angle);
+  const double la = std::log1p(2e-3), lb = std::log1p(-5e-3);
+  const ObjectiveIncrement increment = objective_increment(rotation_by(angle) * stretch);
+  EXPECT_NEAR(increment.d_eps.xx, c * c * la + s * s * lb, 1e-15);
+  EXPECT_NEAR(increment.d_eps.zz, s * s * la + c * c * lb, 1e-15);
+  EXPECT_NEAR(increment.d_eps.xz, c * s * (la - lb), 1e-15);
   stretch(0, 0) = 1.0 + 2e-10;
   stretch(1, 1) = 1.0 - 5e-10;
   const ObjectiveIncrement small = objective_increment(stretch);
   EXPECT_NEAR(small.d_eps.xx, std::log1p(stretch(0, 0) - 1.0), 1e-25);
   EXPECT_NEAR(small.d_eps.zz, std::log1p(stretch(1, 1) - 1.0), 1e-25);
   EXPECT_EQ(small.d_eps.xz, 0.0);
+}
+
+// Objectivity within a step: a stressed elastic body stretched and turned in one step, dF = R U,
+// ends with the stress that the stretch U alone gives, turned by R: sigma' = R (sigma + C : ln U)
+// R^T (Hooke's law is isotropic). Random stretches of up to 1 % and turns over the circle, from the
+// K0 stress of the step collapse at 1 m depth; the stresses reach 1e5 Pa (E x 1 %), whose rounding
+// through a polar decomposition and two turns is below 1e-9 Pa: 3e-5 Pa leaves room. With the
+// strain left in the start frame (ln U added to the turned stress) the error is about the stretch
+// times the turn times E, up to 1e5 Pa.
+TEST(Kinematics, AStretchedAndTurnedBodyHasTheTurnedStressOfTheStretch) {
+  const ConstitutiveModel elastic = LinearElastic{10e6, 0.3};
+  const MaterialState start{Sym3{-7.85e3, -15.7e3, 2e3, -7.85e3}, 0.0};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> entry(-0.01, 0.01);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+  for (int sample = 0; sample < 200; ++sample) {
+    Mat2 u;
+    const double shear = entry(rng);
+    u << 1.0 + entry(rng), shear, shear, 1.0 + entry(rng);
+    const Mat2 r = rotation_by(angle(rng));
+    const ObjectiveIncrement step = objective_increment(r * u);
+    const MaterialState turned_and_stretched =
+        update(elastic, MaterialState{rotate(start.sigma, step.rotation), 0.0}, step.d_eps);
+    const ObjectiveIncrement stretch_alone = objective_increment(u);
+    const Sym3 reference = rotate(update(elastic, start, stretch_alone.d_eps).sigma, r);
+    const double tolerance = 3e-5;  // Pa
+    EXPECT_NEAR(turned_and_stretched.sigma.xx, reference.xx, tolerance) << sample;
+    EXPECT_NEAR(turned_and_stretched.sigma.zz, reference.zz, tolerance) << sample;
+    EXPECT_NEAR(turned_and_stretched.sigma.xz, reference.xz, tolerance) << sample;
+    EXPECT_NEAR(turned_and_stretched.sigma.yy, reference.yy, tolerance) << sample;
+  }
 }
 
 TEST(Kinematics, TheStrainIncrementsTraceIsTheVolumeChange) {
