@@ -193,13 +193,20 @@ double cpu_seconds() {
 // OUT/cases/<id>/study_case.json: what the case cost in this study (a resumed case: this part), how
 // its run ended, and the configuration it ran with (what cases.csv lists of a case not selected).
 void record_case(const fs::path& case_folder, double wall_seconds, double cpu, int rank, bool resumed,
-                 int exit_status, const std::string& config_hash, const std::vector<std::string>& overrides) {
+                 int exit_status, const PlannedCase& entry) {
   if (!fs::is_directory(case_folder)) return;  // the run stopped before it wrote anything
   char host[256] = "";
   gethostname(host, sizeof host - 1);
-  nlohmann::json json = {{"wall_time_s", wall_seconds}, {"cpu_time_s", cpu},       {"rank", rank},
-                         {"host", host},                {"resumed", resumed},      {"exit_status", exit_status},
-                         {"config_hash", config_hash},  {"git_revision", git_revision()}, {"overrides", overrides}};
+  nlohmann::json json = {{"wall_time_s", wall_seconds},
+                         {"cpu_time_s", cpu},
+                         {"rank", rank},
+                         {"host", host},
+                         {"resumed", resumed},
+                         {"exit_status", exit_status},
+                         {"config_hash", entry.config_hash},
+                         {"git_revision", git_revision()},
+                         {"study_overrides", entry.study_case.overrides},  // the study file's, for this case
+                         {"overrides", entry.overrides}};                  // with the command line's --set
   io::write_text_atomically(case_folder / study_case_name, json.dump(2) + "\n");
 }
 
@@ -266,19 +273,24 @@ std::vector<PlannedCase> plan(const config::StudyConfig& study, const StudyOptio
   return planned;
 }
 
-// A case not selected keeps, in the tables, the configuration it last ran with (study_case.json),
-// so that its row stays as it was (a study run group by group with a --set lists each group with it).
-void as_last_run(PlannedCase& entry, const fs::path& folder) {
+// A case not selected keeps, in the tables, the settings it last ran with (study_case.json: the
+// study file's for it and the command line's --set laid over them), so that its row stays as it was
+// (a study run group by group with a --set lists each group with it). Its configuration hash is
+// that of those settings now: a site file edited since makes the row "stale", as it does a case
+// the study file has changed since (whose own settings then stand).
+void as_last_run(PlannedCase& entry, const config::StudyConfig& study, const fs::path& folder) {
   if (entry.selected) return;
   const nlohmann::json recorded = json_of(folder / "cases" / entry.study_case.id / study_case_name);
-  if (!recorded.is_object() || !recorded.contains("config_hash") || !recorded.contains("overrides")) return;
+  if (!recorded.is_object() || !recorded.contains("study_overrides") || !recorded.contains("overrides")) return;
   try {
-    std::string config_hash = recorded.at("config_hash").get<std::string>();
+    if (recorded.at("study_overrides").get<std::vector<std::string>>() != entry.study_case.overrides) return;
     std::vector<std::string> overrides = recorded.at("overrides").get<std::vector<std::string>>();
+    if (overrides == entry.overrides) return;  // no --set then: the study's own, as planned
+    std::string config_hash = config::load_site(study.site, overrides).config_hash;
     entry.config_hash = std::move(config_hash);
     entry.overrides = std::move(overrides);
-  } catch (const nlohmann::json::exception&) {
-    // written by hand, or damaged: the study's own configuration stands
+  } catch (const std::exception&) {
+    // written by hand, damaged, or no longer a valid site: the study's own configuration stands
   }
 }
 
@@ -442,7 +454,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     if (ranks.rank() == 0) print_plan(study, cases, folder);
     return exit_ok;
   }
-  for (PlannedCase& entry : cases) as_last_run(entry, folder);
+  for (PlannedCase& entry : cases) as_last_run(entry, study, folder);
   if (ranks.rank() == 0) create_output_folder(folder / "cases");
   ranks.barrier();
 
@@ -489,7 +501,7 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     const int case_status = run_site(run);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     record_case(case_folder, seconds, cpu_seconds() - cpu_start, ranks.rank(), state == CaseState::resumable, case_status,
-                entry.config_hash, entry.overrides);
+                entry);
     line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
          << std::setprecision(3) << seconds << " s";
     if (reached_domain_end(case_folder)) line << "; the flow reached the end of its domain, which bounds its runout";

@@ -640,7 +640,8 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
   }
   // The scene rounds the cell size so that the column is a whole number of cells wide; the
   // rounded size must fit the height too.
-  if (const double rounded = step_cell_size(site); rounded > site.step.height) {
+  // (With the slack of a rounding: 0.27 / round(0.27 / 0.09) is 0.09 and one ulp.)
+  if (const double rounded = step_cell_size(site); rounded > site.step.height * (1.0 + 1e-12)) {
     throw cell_error("rounded to make the column a whole number of cells wide, L_ini / round(L_ini / cell_size_m) = " +
                      format_number(rounded) + " m, must be <= the column height height_m = " +
                      format_number(site.step.height) + " m");
@@ -658,14 +659,15 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
                             "it a friction angle or a cohesion",
                             *schema::find_site_key("base.layer_cohesion_kPa")));
   }
-  // The lowest points lie half a row above the base (step_lowest_points_height): a thinner layer
+  // The lowest points lie half a row above the base (step_lowest_points_height), and the layer holds
+  // the points strictly below its top: one no thicker (within the rounding of where gmsh puts them)
   // would hold none and weaken nothing.
   if (site.base.model == BaseModel::weak_layer && site.base.layer_thickness > 0.0) {
     const double lowest_points = step_lowest_points_height(site);
-    if (site.base.layer_thickness < lowest_points) {
+    if (site.base.layer_thickness <= lowest_points * (1.0 + 1e-9)) {
       const Entry* where = document.find("base.layer_thickness_m");
       throw ConfigError(where ? where->file : document.file, where ? where->line : 0, "base.layer_thickness_m",
-                        about("must be at least the height of the lowest points above the base, half a row of "
+                        about("must exceed the height of the lowest points above the base, half a row of "
                               "points = " + format_number(lowest_points) +
                                   " m (got " + format_number(site.base.layer_thickness) +
                                   "), or the layer holds no point; or set 0 and use base.layer_cells",

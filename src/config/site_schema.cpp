@@ -203,7 +203,7 @@ std::vector<SiteKey> make_site_keys() {
   keys.push_back(added_later(
       real<S>("base.layer_thickness_m", metre, closed(0, 100), [](auto& s) -> auto& { return s.base.layer_thickness; },
               "Thickness of the weak layer in metres (weak_layer only), the same at every cell size; "
-              "0 = base.layer_cells cells. At least the height of the lowest points, half a row of points: h / (2 "
+              "0 = base.layer_cells cells. More than the height of the lowest points, half a row of points: h / (2 "
               "points_per_cell) on the lattice; with gmsh, H / (2 round(H / s)), s = h / points_per_cell."),
       0.0));
   keys.push_back(added_later(

@@ -300,6 +300,17 @@ TEST(Study, ACaseNotSelectedStaysInTheTablesAsItRan) {
       EXPECT_EQ(after[k], before[k]) << "a case not selected changed";
     }
   }
+  // A case the study file has changed since it ran is "stale" in the tables, selected or not.
+  std::string edited = study_text();
+  edited.replace(edited.find("[25.0, 40.0]"), 12, "[26.0, 40.0]");
+  write_whole_file(scratch / "tiny.toml", edited);
+  std::vector<std::string> other_case = command;
+  other_case.insert(other_case.end(), {"--case", "size_1"});
+  ASSERT_EQ(run_runout(other_case, scratch.path()).exit_status, 0);
+  for (const auto& line : csv_lines(scratch / "out" / "cases.csv")) {
+    if (line.rfind("friction_phi25,", 0) == 0) EXPECT_NE(line.find(",stale,"), std::string::npos) << line;
+    if (line.rfind("friction_phi40,", 0) == 0) EXPECT_NE(line.find(",finished,"), std::string::npos) << line;
+  }
 }
 
 // Unlabelled cases are numbered from 1 without padding, so that a value added to the end of a list

@@ -61,7 +61,7 @@ inline const std::vector<BadSite> bad_site_table = {
     {"too_many_points", "too_many_points/site.toml", 11, "grid.cell_size_m", "gives about 1.44e6 material points in the column (about 200 cells across, 6 x 6 points a cell), more than the 1e6 runout takes"},
     {"weak_layer_without_strength", "weak_layer_without_strength/site.toml", 9, "base.layer_cohesion_kPa", "and base.friction_angle_deg are both 0: the weak layer would have no strength"},
     {"split_below_seeding_spacing", "split_below_seeding_spacing/site.toml", 8, "grid.split_spacing_cells", "must be 0 (points never split) or at least 1 / points_per_cell = 0.5, the spacing at seeding (got 0.25)"},
-    {"weak_layer_too_thin", "weak_layer_too_thin/site.toml", 9, "base.layer_thickness_m", "must be at least the height of the lowest points above the base, half a row of points = 0.003125 m (got 0.001)"},
+    {"weak_layer_too_thin", "weak_layer_too_thin/site.toml", 9, "base.layer_thickness_m", "must exceed the height of the lowest points above the base, half a row of points = 0.003125 m (got 0.001)"},
     {"weak_layer_between_rows", "weak_layer_between_rows/site.toml", 17, "base.layer_thickness_m", "half a row of points = 0.00598039215686 m (got 0.00597)"},
     {"cell_rounded_taller_than_column", "cell_rounded_taller_than_column/site.toml", 13, "grid.cell_size_m", "L_ini / round(L_ini / cell_size_m) = 0.28 m, must be <= the column height height_m = 0.2 m"},
     {"denormal_aspect_ratio", "denormal_aspect_ratio/site.toml", 8, "step.aspect_ratio", "gives L_ini = height_m / aspect_ratio of more than 1e308 m, beyond the allowed width (0, 1000] m"},
