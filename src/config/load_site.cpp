@@ -685,15 +685,13 @@ void check_step_collapse(const Document& document, SiteConfig& site) {
                                 "); for more points from the start raise grid.points_per_cell",
                             *schema::find_site_key("grid.split_spacing_cells")));
   }
-  // At least two cells beyond the column (h as the scene rounds it), as the scene needs; the
-  // bound in the digits a user types: 0.2 + 2 * 0.05 is 0.30000000000000004, and 0.3 must pass.
-  if (const double shortest = column_width + 2.0 * step_cell_size(site);
-      site.step.domain_length > 0.0 && site.step.domain_length < shortest * (1.0 - 1e-12)) {
+  // At least two cells beyond the column (h as the scene rounds it), as the scene needs.
+  if (site.step.domain_length > 0.0 && step_domain_too_short(site, site.step.domain_length)) {
     const Entry* domain = document.find("step.domain_length_m");
     throw ConfigError(domain->file, domain->line, domain->path,
                       about("must leave at least two cells beyond the column, L_ini + 2 h = " +
                                 format_number(column_width) + " + 2 x " + format_number(step_cell_size(site)) +
-                                " = " + format_number(shortest) + " m (got " +
+                                " = " + format_number(step_shortest_domain_length(site)) + " m (got " +
                                 format_number(site.step.domain_length) + "), or be 0 (automatic)",
                             *schema::find_site_key(domain->path)));
   }

@@ -187,6 +187,14 @@ inline double step_cells_across(const SiteConfig& site) {
 }
 inline double step_cell_size(const SiteConfig& site) { return site.step.width() / step_cells_across(site); }
 
+// The shortest domain the scene lays out: the column and two cells beyond it. A length is too short
+// below it by more than a rounding, so that the digits a user types pass (0.2 + 2 * 0.05 is
+// 0.30000000000000004, and 0.3 must pass).
+inline double step_shortest_domain_length(const SiteConfig& site) { return site.step.width() + 2.0 * step_cell_size(site); }
+inline bool step_domain_too_short(const SiteConfig& site, double length) {
+  return length < step_shortest_domain_length(site) * (1.0 - 1e-12);
+}
+
 // The height above the base of the lowest points of the column as the seeding lays them, half a
 // row (geometry/seeding.cpp): the lattice's rows are the spacing s = h / points_per_cell apart;
 // gmsh's even mesh of the column divides its height into round(H / s) rows, taller than s where

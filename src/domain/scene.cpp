@@ -73,11 +73,11 @@ Scene build_step_collapse(const config::SiteConfig& site) {
   // The gate and the back wall lie on grid lines (config::step_cell_size).
   const double h = config::step_cell_size(site);
   const double domain_length = step.domain_length > 0.0 ? step.domain_length : width + 2.0 * step.height;
-  // The bound in the digits a user types: 0.2 + 2 * 0.05 is 0.30000000000000004, and 0.3 must pass.
-  const double shortest = width + 2.0 * h;
-  if (domain_length < shortest * (1.0 - 1e-12)) {
+  // load_site refuses a site file's too short a domain with its line; this guards scenes built
+  // from settings in code.
+  if (config::step_domain_too_short(site, domain_length)) {
     std::ostringstream bound;
-    bound << std::setprecision(6) << shortest;
+    bound << std::setprecision(6) << config::step_shortest_domain_length(site);
     throw config::ConfigError(site.file, 0, "step.domain_length_m",
                               "must leave at least two cells beyond the column (>= " + bound.str() + " m)");
   }

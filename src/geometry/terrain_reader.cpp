@@ -132,16 +132,21 @@ void require_metric_crs(OGRSpatialReferenceH crs, const std::filesystem::path& f
   }
 }
 
-// A section is z as a function of x: each point right of the one before. `where` names the point.
-void require_increasing_x(const std::vector<Point2>& points, const Point2& next, const std::filesystem::path& file,
-                          const std::string& where) {
-  if (points.empty() || next.x() > points.back().x()) return;
-  std::ostringstream text;
-  text.precision(12);
-  text << where << ": x = " << next.x() << " does not increase on the point before (x = " << points.back().x()
-       << (next.x() == points.back().x() ? ", a vertical step" : "")
-       << "); a section runs left to right with x increasing (reverse the file's order if it runs the other way)";
-  throw TerrainError(file, text.str());
+// Appends a point of a section, dropping a repeat of the one before. A section is z as a function of
+// x: each point must lie right of the one before; `where()` names the point in the error.
+template <class Where>
+void append_section_point(std::vector<Point2>& points, const Point2& point, const std::filesystem::path& file,
+                          Where&& where) {
+  if (!points.empty() && points.back() == point) return;  // a repeated point
+  if (!points.empty() && !(point.x() > points.back().x())) {
+    std::ostringstream text;
+    text.precision(12);
+    text << where() << ": x = " << point.x() << " does not increase on the point before (x = " << points.back().x()
+         << (point.x() == points.back().x() ? ", a vertical step" : "")
+         << "); a section runs left to right with x increasing (reverse the file's order if it runs the other way)";
+    throw TerrainError(file, text.str());
+  }
+  points.push_back(point);
 }
 
 Dataset open_dataset(const std::filesystem::path& file, unsigned flags, const char* const* drivers,
@@ -197,10 +202,7 @@ Polyline read_csv_profile(const std::filesystem::path& file) {
         throw TerrainError(file, line + ": column " + column + " holds '" + text + "', not a number");
       coordinates[k] = *value;
     }
-    const Point2 point{coordinates[0], coordinates[1]};
-    if (!points.empty() && points.back() == point) continue;  // a repeated point
-    require_increasing_x(points, point, file, line);
-    points.push_back(point);
+    append_section_point(points, {coordinates[0], coordinates[1]}, file, [&] { return line; });
   }
   if (points.size() < 2) {
     throw TerrainError(
@@ -254,10 +256,7 @@ Polyline read_line_string_profile(const std::filesystem::path& file) {
         if (i > 0) chainage += std::hypot(x - previous_x, y - previous_y);
         previous_x = x;
         previous_y = y;
-        const Point2 point{chainage, z};
-        if (!points.empty() && points.back() == point) continue;  // a repeated vertex
-        require_increasing_x(points, point, file, which + ": vertex " + std::to_string(i + 1));
-        points.push_back(point);
+        append_section_point(points, {chainage, z}, file, [&] { return which + ": vertex " + std::to_string(i + 1); });
       }
       if (points.size() < 2) throw TerrainError(file, which + " has fewer than 2 distinct vertices");
       return Polyline{std::move(points)};

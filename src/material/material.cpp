@@ -61,13 +61,13 @@ OpeningUpdate with_opening(const ConstitutiveModel& model, const MaterialState& 
   // At the cut-off, the volumetric strain beyond the elastic change of the mean stress opens.
   // The cone's dilation (psi > 0) at a corner with the cut-off is the model's, not an opening.
   double opened = 0.0;
-  if (const auto* mohr_coulomb = std::get_if<MohrCoulomb>(&model)) {
-    const double limit = effective_tension_cutoff(*mohr_coulomb, updated.eps_p);
+  const double limit = tension_limit(model, updated.eps_p);
+  if (std::isfinite(limit)) {  // a Mohr-Coulomb material: the only one with a cut-off
     const double scale = std::abs(limit) + std::max({std::abs(updated.sigma.xx), std::abs(updated.sigma.zz),
                                                      std::abs(updated.sigma.xz), std::abs(updated.sigma.yy)});
     if (principal_stresses(updated.sigma)[0] >= limit - 1e-9 * scale) {
       const double elastic = (updated.sigma.trace() - state.sigma.trace()) / (3.0 * bulk_modulus(model));
-      opened = std::max(0.0, loading.trace() - elastic - cone_dilation(*mohr_coulomb, state, loading, updated));
+      opened = std::max(0.0, loading.trace() - elastic - cone_dilation(std::get<MohrCoulomb>(model), state, loading, updated));
     }
   }
   return {updated, opening - closed + opened};
