@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/cpu_time.hpp"
 #include "app/errors.hpp"
 #include "app/revision.hpp"
 #include "core/simulation.hpp"
@@ -164,7 +165,7 @@ std::string points_in_lines_warning(const metrics::Summary& s) {
   return text.str();
 }
 
-std::string summary_text(const metrics::Summary& s, double wall_time) {
+std::string summary_text(const metrics::Summary& s, const io::RunCost& cost, double session_wall_time) {
   std::ostringstream text;
   text << std::setprecision(4);
   text << "aspect ratio a = H_ini/L_ini = " << s.aspect_ratio << " (H_ini = " << s.H_ini << " m, L_ini = " << s.L_ini
@@ -183,8 +184,10 @@ std::string summary_text(const metrics::Summary& s, double wall_time) {
   if (s.points_in_lines()) text << "warning: " << points_in_lines_warning(s) << "\n";
   text << s.n_points << " points";
   if (s.n_points_split > 0) text << " (" << s.n_points - s.n_points_split << " seeded, " << s.n_points_split << " split)";
-  text << ", " << s.n_cells << " cells, " << s.n_steps << " steps, " << std::setprecision(3)
-       << wall_time << " s wall time; stopped: " << s.stop_reason << "\n";
+  text << ", " << s.n_cells << " cells, " << s.n_steps << " steps, " << std::setprecision(3) << cost.wall_s
+       << " s wall time";
+  if (cost.sessions > 1) text << " in " << cost.sessions << " sessions (" << session_wall_time << " s in this one)";
+  text << "; stopped: " << s.stop_reason << "\n";
   return text.str();
 }
 
@@ -328,6 +331,14 @@ int run(const RunOptions& options) {
   std::signal(SIGINT, request_interrupt);
   std::signal(SIGTERM, request_interrupt);
   const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
+  // The run's cost so far: the earlier sessions' (to the checkpoint resumed from) and this one's.
+  const io::RunCost earlier = resuming ? resumed->cost : io::RunCost{};
+  const auto session_wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
+  const auto cost_with = [&](double session_wall_s) {
+    return io::RunCost{earlier.wall_s + session_wall_s, earlier.cpu_s + (process_cpu_seconds() - cpu_start),
+                       earlier.sessions + 1};
+  };
   core::RelaxationReport relaxation;
   if (resuming) {
     relaxation = resumed->relaxation;
@@ -368,6 +379,7 @@ int run(const RunOptions& options) {
     checkpoint.next_frame_time = schedule.next_frame;
     checkpoint.next_checkpoint_time = schedule.next_checkpoint;
     checkpoint.outputs = outputs.written();
+    checkpoint.cost = cost_with(session_wall());
     io::write_checkpoint(checkpoint_file, checkpoint, simulation.points());
   };
   if (resuming) {
@@ -438,11 +450,12 @@ int run(const RunOptions& options) {
   // and frame, so that a resumed run goes on exactly as the uninterrupted one.
   if (recorder.samples().back().step != simulation.n_steps()) recorder.sample(simulation, simulation.time_step_estimate());
   if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder, output.vtk);
-  const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall_time = session_wall();
+  const io::RunCost cost = cost_with(wall_time);
   const metrics::Summary summary = recorder.summary(simulation, stop_reason);
-  outputs.write_metrics(summary, relaxation, wall_time, simulation);
+  outputs.write_metrics(summary, relaxation, cost, wall_time, simulation);
   if (output.summary_png) outputs.write_summary_figure(simulation, recorder, summary);
-  const std::string text = summary_text(summary, wall_time);
+  const std::string text = summary_text(summary, cost, wall_time);
   outputs.log(text);
   // The finished checkpoint last: a run killed before it still has its last periodic checkpoint,
   // which --resume takes to write the end again, where one killed after a finished checkpoint but

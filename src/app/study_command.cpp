@@ -10,24 +10,30 @@
 // Parallel over MPI ranks (ARCHITECTURE.md, "Scale"): `mpirun -n N runout study ...` gives each
 // rank a fixed share of the cases, balanced by their estimated cost (point-updates), the longest
 // first (each rank then runs its share cheapest first); the ranks share nothing but the file
-// system and a barrier before rank 0 writes the tables. Without a launcher runout does not start MPI and runs every case itself.
+// system, the lock of OUT that rank 0 holds for them all (StudyLock) and a reduction before rank 0
+// writes the tables. Without a launcher runout does not start MPI and runs every case itself.
+#include <fcntl.h>
 #include <mpi.h>
-#include <sys/resource.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
 #include "app/commands.hpp"
+#include "app/cpu_time.hpp"
 #include "app/revision.hpp"
 #include "app/errors.hpp"
 #include "config/site_config.hpp"
@@ -68,9 +74,6 @@ class Ranks {
   Ranks& operator=(const Ranks&) = delete;
   int rank() const { return rank_; }
   int size() const { return size_; }
-  void barrier() const {
-    if (active_) MPI_Barrier(MPI_COMM_WORLD);
-  }
   // The largest of every rank's value (the study's exit status). A rank that has run its cases
   // waits here for the others' without spinning: in a blocking collective Open MPI polls at full
   // speed, which takes a core from the ranks still running cases (a study's ranks are usually one a
@@ -96,6 +99,41 @@ class Ranks {
   bool active_ = false;
   int rank_ = 0;
   int size_ = 1;
+};
+
+// OUT/study.lock, held (flock) by the one study that writes into OUT: a second `runout study` on
+// the same folder, from another terminal or a job run twice, would otherwise run the same cases
+// into the same folders at once. The kernel drops the lock when the process ends, however it ends,
+// so a killed study leaves no lock to clear; the file stays, saying who held it last.
+class StudyLock {
+ public:
+  explicit StudyLock(const fs::path& folder) {
+    const fs::path file = folder / "study.lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError("cannot open " + file.string() + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      std::string holder;
+      std::ifstream(file) >> std::noskipws >> holder;  // one word: pid@host
+      ::close(fd_);
+      if (error != EWOULDBLOCK) throw InputError("cannot lock " + file.string() + ": " + std::strerror(error));
+      throw InputError("another runout study" + (holder.empty() ? "" : " (process " + holder + ")") + " is writing into " +
+                       folder.string() + " (it holds " + file.string() +
+                       "); wait for it to end, or give this one another -o folder");
+    }
+    char host[256] = "";
+    gethostname(host, sizeof host - 1);
+    const std::string holder = std::to_string(::getpid()) + "@" + host + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, holder.data(), holder.size(), 0) != static_cast<ssize_t>(holder.size())) {
+      // The lock holds either way; only the note of who holds it is missing.
+    }
+  }
+  ~StudyLock() { ::close(fd_); }
+  StudyLock(const StudyLock&) = delete;
+  StudyLock& operator=(const StudyLock&) = delete;
+
+ private:
+  int fd_ = -1;
 };
 
 struct PlannedCase {
@@ -133,8 +171,10 @@ bool ended_before_release(const nlohmann::json& recorded, const std::string& con
 }
 
 // `kept_note`, for a case kept as done: what the log says when another runout ran it (the study
-// keys its cases on the configuration alone, so a case run by other code is kept too).
-CaseState state_of(const fs::path& folder, const std::string& config_hash, std::string* kept_note = nullptr) {
+// keys its cases on the configuration alone, so a case run by other code is kept too);
+// `earlier_cost`, for a case to resume: what its sessions cost up to the checkpoint.
+CaseState state_of(const fs::path& folder, const std::string& config_hash, std::string* kept_note = nullptr,
+                   io::RunCost* earlier_cost = nullptr) {
   const fs::path metrics = folder / "metrics.json";
   if (fs::exists(metrics)) {
     try {
@@ -165,6 +205,7 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash, std::
       const io::Checkpoint saved = io::read_checkpoint(checkpoint);
       if (saved.provenance.config_hash == config_hash &&
           (saved.status == io::RunStatus::running || saved.status == io::RunStatus::interrupted)) {
+        if (earlier_cost) *earlier_cost = saved.cost;
         return CaseState::resumable;
       }
     } catch (const io::CheckpointError&) {
@@ -181,24 +222,19 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash, std::
   return CaseState::fresh;
 }
 
-// CPU time of this process so far (user + system, every thread), s: beside the wall time, the cost
-// of a case on a machine that other work shares.
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
-
-// OUT/cases/<id>/study_case.json: what the case cost in this study (a resumed case: this part), how
-// its run ended, and the configuration it ran with (what cases.csv lists of a case not selected).
-void record_case(const fs::path& case_folder, double wall_seconds, double cpu, int rank, bool resumed,
-                 int exit_status, const PlannedCase& entry) {
+// OUT/cases/<id>/study_case.json: what the case cost (a resumed case: its sessions' cost up to the
+// checkpoint it resumed from, and this session's), how its run ended, and the configuration it ran
+// with (what cases.csv lists of a case not selected).
+void record_case(const fs::path& case_folder, const io::RunCost& cost, double session_wall, double session_cpu, int rank,
+                 bool resumed, int exit_status, const PlannedCase& entry) {
   if (!fs::is_directory(case_folder)) return;  // the run stopped before it wrote anything
   char host[256] = "";
   gethostname(host, sizeof host - 1);
-  nlohmann::json json = {{"wall_time_s", wall_seconds},
-                         {"cpu_time_s", cpu},
+  nlohmann::json json = {{"wall_time_s", cost.wall_s},
+                         {"cpu_time_s", cost.cpu_s},
+                         {"sessions", cost.sessions},
+                         {"wall_time_this_session_s", session_wall},
+                         {"cpu_time_this_session_s", session_cpu},
                          {"rank", rank},
                          {"host", host},
                          {"resumed", resumed},
@@ -455,8 +491,21 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     return exit_ok;
   }
   for (PlannedCase& entry : cases) as_last_run(entry, study, folder);
-  if (ranks.rank() == 0) create_output_folder(folder / "cases");
-  ranks.barrier();
+  // Rank 0 holds the lock for all the ranks; they go on only when it has it.
+  std::unique_ptr<StudyLock> lock;
+  std::string lock_error;
+  if (ranks.rank() == 0) {
+    try {
+      create_output_folder(folder);
+      lock = std::make_unique<StudyLock>(folder);
+      create_output_folder(folder / "cases");
+    } catch (const InputError& error) {
+      lock_error = error.what();
+    }
+  }
+  if (ranks.max(lock_error.empty() ? 0 : 1) != 0) {
+    throw InputError(lock_error.empty() ? "rank 0 could not take " + (folder / "study.lock").string() : lock_error);
+  }
 
   int status = exit_ok;
   std::size_t position = 0;
@@ -471,7 +520,8 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     ++position;
     const fs::path case_folder = folder / "cases" / entry.study_case.id;
     std::string kept_note;
-    const CaseState state = state_of(case_folder, entry.config_hash, &kept_note);
+    io::RunCost earlier;
+    const CaseState state = state_of(case_folder, entry.config_hash, &kept_note, &earlier);
     std::ostringstream line;
     line << "[rank " << ranks.rank() << ", " << position << "/" << queue.size() << "] " << entry.study_case.id << ": ";
     if (state == CaseState::done || state == CaseState::failed) {
@@ -497,11 +547,12 @@ int study(const StudyOptions& options, const Ranks& ranks) {
       run.overwrite = true;
     }
     const auto start = std::chrono::steady_clock::now();
-    const double cpu_start = cpu_seconds();
+    const double cpu_start = process_cpu_seconds();
     const int case_status = run_site(run);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    record_case(case_folder, seconds, cpu_seconds() - cpu_start, ranks.rank(), state == CaseState::resumable, case_status,
-                entry);
+    const double cpu = process_cpu_seconds() - cpu_start;
+    record_case(case_folder, {earlier.wall_s + seconds, earlier.cpu_s + cpu, earlier.sessions + 1}, seconds, cpu,
+                ranks.rank(), state == CaseState::resumable, case_status, entry);
     line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
          << std::setprecision(3) << seconds << " s";
     if (reached_domain_end(case_folder)) line << "; the flow reached the end of its domain, which bounds its runout";

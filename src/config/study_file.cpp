@@ -2,6 +2,7 @@
 #include "config/study_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <regex>
 #include <set>
 
@@ -17,6 +18,12 @@ namespace fs = std::filesystem;
 constexpr std::size_t most_cases = 10000;
 
 int line_of(const toml::value& value) { return static_cast<int>(value.location().line()); }
+
+// Ids are ASCII (letters, digits, '.', '_', '-'; checked before this is asked).
+bool same_ignoring_case(const std::string& a, const std::string& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](unsigned char x, unsigned char y) { return std::tolower(x) == std::tolower(y); });
+}
 
 // A table's entries in the order the file writes them (toml11 keeps them in a hash map).
 std::vector<std::pair<std::string, const toml::value*>> in_file_order(const toml::value& table) {
@@ -227,6 +234,13 @@ class StudyReader {
         for (const StudyCase& earlier : cases) {
           if (earlier.id == study_case.id) {
             fail(group, prefix, "makes a second case named \"" + study_case.id + "\"; give the groups distinct labels");
+          }
+          // A case's id names its folder, and macOS's and Windows' file systems ignore letter case:
+          // the two cases would write into one folder there.
+          if (same_ignoring_case(earlier.id, study_case.id)) {
+            fail(group, prefix, "makes a case named \"" + study_case.id + "\", which differs from the case \"" + earlier.id +
+                                    "\" only in letter case (on a file system that ignores case they would share a folder); "
+                                    "give the cases labels that differ in more than case");
           }
         }
         cases.push_back(std::move(study_case));

@@ -373,6 +373,9 @@ void write_run(hid_t file, const Checkpoint& checkpoint) {
   set_real(group, "relaxation_out_of_balance", relaxation.out_of_balance);
   set_real(group, "relaxation_tolerance", relaxation.tolerance);
   set_integer(group, "relaxation_converged", relaxation.converged ? 1 : 0);
+  set_real(group, "wall_time_s", checkpoint.cost.wall_s);
+  set_real(group, "cpu_time_s", checkpoint.cost.cpu_s);
+  set_integer(group, "sessions", checkpoint.cost.sessions);
 }
 
 void write_root(hid_t file, const Checkpoint& checkpoint) {
@@ -732,6 +735,9 @@ Checkpoint read_content(const Reader& reader, hid_t file) {
   relaxation.out_of_balance = reader.real(run, "/run", "relaxation_out_of_balance");
   relaxation.tolerance = reader.real(run, "/run", "relaxation_tolerance");
   relaxation.converged = reader.integer(run, "/run", "relaxation_converged") != 0;
+  checkpoint.cost.wall_s = reader.real(run, "/run", "wall_time_s");
+  checkpoint.cost.cpu_s = reader.real(run, "/run", "cpu_time_s");
+  checkpoint.cost.sessions = static_cast<int>(reader.integer(run, "/run", "sessions"));
   return checkpoint;
 }
 

@@ -21,7 +21,7 @@
 namespace runout::io {
 
 // Version of the layout of docs/checkpoint.md; read_checkpoint refuses any other.
-inline constexpr int checkpoint_format_version = 4;  // 2: the points' opening; 3: J for F; 4: walls' holding strength, energy scale
+inline constexpr int checkpoint_format_version = 5;  // 2: the points' opening; 3: J for F; 4: walls' holding strength, energy scale; 5: the run's cost
 
 // Why the checkpoint was written; only `running` and `interrupted` ones can be resumed.
 enum class RunStatus {
@@ -48,6 +48,7 @@ struct Checkpoint {
   double next_frame_time = 0.0;
   double next_checkpoint_time = 0.0;
   WrittenOutputs outputs;
+  RunCost cost;                        // of the run up to this checkpoint, over its sessions so far
 };
 
 // A checkpoint that cannot be read: missing, not HDF5, truncated, damaged (a checksum fails),

@@ -233,8 +233,8 @@ void RunOutputs::write_timeseries(const metrics::Recorder& recorder) {
   write_csv_atomically(folder_ / "timeseries.csv", columns, rows);
 }
 
-void RunOutputs::write_metrics(const metrics::Summary& s, const core::RelaxationReport& relaxation, double wall_time_s,
-                               const core::Simulation& simulation) {
+void RunOutputs::write_metrics(const metrics::Summary& s, const core::RelaxationReport& relaxation, const RunCost& cost,
+                               double session_wall_s, const core::Simulation& simulation) {
   const auto& scene = simulation.scene();
   const double g = scene.gravity.norm();
   JsonObject normalised;
@@ -312,7 +312,10 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("cell_size_m", scene.grid.cell_size)
       .set("end_time_s", simulation.time())
       .set("stop_reason", s.stop_reason)
-      .set("wall_time_s", wall_time_s)
+      .set("wall_time_s", cost.wall_s)
+      .set("cpu_time_s", cost.cpu_s)
+      .set("sessions", cost.sessions)
+      .set("wall_time_this_session_s", session_wall_s)
       .set("performance", performance)
       .set("provenance", provenance);
   write_json_atomically(folder_ / "metrics.json", root);

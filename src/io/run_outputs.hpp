@@ -25,6 +25,15 @@ struct RunProvenance {
   std::string resumed_from;  // empty, or the checkpoint a resumed run continued from
 };
 
+// What a run has cost, over every session of it (a resumed run adds its own to what its checkpoint
+// says the earlier ones cost up to that checkpoint; work done after it and lost is not counted, so
+// the sum is what the run would have cost uninterrupted, give or take the reading of the checkpoint).
+struct RunCost {
+  double wall_s = 0.0;  // wall time from the initial relaxation on, s
+  double cpu_s = 0.0;   // CPU time of the process (user + system, every thread) over the same, s
+  int sessions = 0;     // how many sessions the run took (1: never resumed)
+};
+
 // What the outputs of a run hold so far (saved in its checkpoint): run.pvd's frames and
 // profiles.csv's rows (time_s, x_m, thickness_m, surface_m).
 struct WrittenOutputs {
@@ -56,8 +65,9 @@ class RunOutputs {
   // output.vtk); the deposit profile at this time joins profiles.csv; timeseries.csv and run.log
   // are brought up to date.
   void write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder, bool vtk = true);
-  void write_metrics(const metrics::Summary& summary, const core::RelaxationReport& relaxation,
-                     double wall_time_s, const core::Simulation& simulation);
+  // `cost`: the whole run's, over every session; `session_wall_s`: this session's part of it.
+  void write_metrics(const metrics::Summary& summary, const core::RelaxationReport& relaxation, const RunCost& cost,
+                     double session_wall_s, const core::Simulation& simulation);
   void write_summary_figure(const core::Simulation& simulation, const metrics::Recorder& recorder,
                             const metrics::Summary& summary);
   void log(const std::string& line);

@@ -84,7 +84,7 @@ class InterruptAtStep {
 
 json metrics_without_session(const fs::path& output) {
   json metrics = json::parse(read_whole_file(output / "metrics.json"));
-  metrics.erase("wall_time_s");
+  for (const char* cost : {"wall_time_s", "cpu_time_s", "sessions", "wall_time_this_session_s"}) metrics.erase(cost);
   metrics.erase("provenance");
   metrics.erase("performance");  // timings and memory of this process
   return metrics;
@@ -167,11 +167,26 @@ TEST_F(CheckpointResume, InterruptedTwiceAndResumedEndsAsTheUninterruptedRun) {
     second = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
   }
   ASSERT_EQ(second.exit_status, 130) << second.err;
-  EXPECT_EQ(io::read_checkpoint(output / "checkpoint.h5").simulation.n_steps, 222);
+  const io::Checkpoint at_second = io::read_checkpoint(output / "checkpoint.h5");
+  EXPECT_EQ(at_second.simulation.n_steps, 222);
 
   const ProcessResult last = run_runout(run_arguments({"--resume", output.string()}), scratch.path());
   ASSERT_EQ(last.exit_status, 0) << last.err;
   expect_same_run(reference(), output);
+  // The run's cost adds up over its three sessions: each checkpoint carries the cost so far, the
+  // second's beyond the first's by the second session's time, and metrics.json's whole is the
+  // second checkpoint's and the last session's (to rounding: one sum of two doubles).
+  EXPECT_EQ(at_first.cost.sessions, 1);
+  EXPECT_EQ(at_second.cost.sessions, 2);
+  EXPECT_GT(at_first.cost.wall_s, 0.0);
+  EXPECT_GT(at_second.cost.wall_s, at_first.cost.wall_s);
+  EXPECT_GE(at_second.cost.cpu_s, at_first.cost.cpu_s);
+  const json metrics = json::parse(read_whole_file(output / "metrics.json"));
+  EXPECT_EQ(metrics["sessions"].get<int>(), 3);
+  const double session = metrics["wall_time_this_session_s"].get<double>();
+  EXPECT_GT(session, 0.0);
+  EXPECT_NEAR(metrics["wall_time_s"].get<double>(), at_second.cost.wall_s + session, 1e-12 * (at_second.cost.wall_s + session));
+  EXPECT_GE(metrics["cpu_time_s"].get<double>(), at_second.cost.cpu_s);
   // run.log tells the whole story: both interruptions and both resumptions.
   const std::string log = read_whole_file(output / "run.log");
   EXPECT_NE(log.find("resumed from checkpoint.h5 at t = "), std::string::npos) << log;

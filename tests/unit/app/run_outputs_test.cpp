@@ -272,6 +272,10 @@ TEST_F(TinyRun, MetricsAgreeWithTheSite) {
   EXPECT_FALSE(m["reached_domain_end"].get<bool>());
   EXPECT_TRUE(m["time_reached_domain_end_s"].is_null()) << m["time_reached_domain_end_s"];
   EXPECT_GT(m["wall_time_s"].get<double>(), 0.0);
+  // One session: the whole run's cost is this session's.
+  EXPECT_EQ(m["sessions"].get<int>(), 1);
+  EXPECT_EQ(m["wall_time_s"].get<double>(), m["wall_time_this_session_s"].get<double>());
+  EXPECT_GT(m["cpu_time_s"].get<double>(), 0.0);
   const json& provenance = m["provenance"];
   EXPECT_EQ(provenance["runout_version"].get<std::string>().rfind("0.", 0), 0u);  // project(runout VERSION 0.x)
   EXPECT_FALSE(provenance["git_revision"].get<std::string>().empty());

@@ -10,7 +10,10 @@
 // - a bad study file, a case whose overrides the site rejects, an unknown --group or --case, or a
 //   --case outside the --group given: status 2, a message naming the file and line or the case,
 //   and nothing written.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -63,7 +66,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> expected_cas
 
 json numbers_of(const fs::path& run) {
   json metrics = json::parse(read_whole_file(run / "metrics.json"));
-  metrics.erase("wall_time_s");
+  for (const char* cost : {"wall_time_s", "cpu_time_s", "sessions", "wall_time_this_session_s"}) metrics.erase(cost);
   metrics.erase("provenance");
   metrics.erase("performance");
   return metrics;
@@ -95,11 +98,17 @@ TEST(Study, EveryCaseEqualsItsOwnRunAndASecondCallKeepsThem) {
     EXPECT_EQ(lines[k + 1].rfind(expected_cases[k].first + ",", 0), 0u) << lines[k + 1];
     EXPECT_NE(lines[k + 1].find(",finished,"), std::string::npos) << lines[k + 1];
   }
-  const auto before = snapshot(scratch / "out");
+  // study.lock names the process that holds it, which is another at each call.
+  const auto results = [&] {
+    auto files = snapshot(scratch / "out");
+    EXPECT_EQ(files.erase("study.lock"), 1u);
+    return files;
+  };
+  const auto before = results();
   const auto again = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string()}, scratch.path());
   EXPECT_EQ(again.exit_status, 0) << again.err;
   EXPECT_NE(again.out.find("size_2: done earlier, kept"), std::string::npos) << again.out;
-  EXPECT_TRUE(snapshot(scratch / "out") == before) << "a second call changed files";
+  EXPECT_TRUE(results() == before) << "a second call changed files";
   // A case another runout ran under the same configuration is kept too (the study keys cases on
   // the configuration), and the log names that runout and how to run the case again.
   const fs::path metrics = scratch / "out" / "cases" / "size_2" / "metrics.json";
@@ -164,6 +173,39 @@ TEST(Study, AnInterruptedStudyResumesToTheSameNumbers) {
   for (const char* id : {"size_1", "size_2"}) {
     EXPECT_EQ(numbers_of(scratch / "whole" / "cases" / id), numbers_of(scratch / "cut" / "cases" / id)) << id;
   }
+  // The resumed case's cost is of both sessions (cases.csv's cpu_time_s, error against cost in
+  // docs/validation.md): the first's to its checkpoint, then this one's.
+  const json cost = json::parse(read_whole_file(scratch / "cut" / "cases" / "size_1" / "study_case.json"));
+  EXPECT_EQ(cost["sessions"].get<int>(), 2) << cost;
+  EXPECT_GT(cost["wall_time_s"].get<double>(), cost["wall_time_this_session_s"].get<double>()) << cost;
+  EXPECT_GE(cost["cpu_time_s"].get<double>(), cost["cpu_time_this_session_s"].get<double>()) << cost;
+  EXPECT_EQ(json::parse(read_whole_file(scratch / "cut" / "cases" / "size_2" / "study_case.json"))["sessions"].get<int>(), 1);
+}
+
+// A second study on a folder that one is writing into is refused (status 2, nothing written) while
+// the first holds OUT/study.lock; here this test's process holds it, as another runout would.
+TEST(Study, ASecondStudyOnTheSameFolderIsRefusedWhileTheFirstRuns) {
+  ScratchFolder scratch("study_lock");
+  write_whole_file(scratch / "tiny.toml", study_text());
+  fs::create_directories(scratch / "out");
+  const fs::path lock_file = scratch / "out" / "study.lock";
+  write_whole_file(lock_file, "4242@otherhost\n");
+  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const auto before = snapshot(scratch / "out");
+  const std::vector<std::string> arguments = {"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string(),
+                                              "--group", "friction"};
+  const auto refused = run_runout(arguments, scratch.path());
+  EXPECT_EQ(refused.exit_status, 2) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("another runout study (process 4242@otherhost) is writing into " + (scratch / "out").string()),
+            std::string::npos)
+      << refused.err;
+  EXPECT_TRUE(snapshot(scratch / "out") == before) << "the refused study wrote into the folder";
+  ::close(fd);  // the first study ends
+  const auto after = run_runout(arguments, scratch.path());
+  EXPECT_EQ(after.exit_status, 0) << after.err;
+  EXPECT_TRUE(fs::exists(scratch / "out" / "cases" / "friction_phi40" / "metrics.json"));
 }
 
 // Under mpirun the two ranks share the cases (each runs some: study_case.json says which) and
@@ -375,6 +417,10 @@ TEST(Study, BadStudiesAreRefusedWithStatusTwoAndNothingWritten) {
       {"key in set and zip in its other spelling", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"g\"\n"
        "set = [\"step.width_m=0.2\"]\n" + group.substr(group.find("[group.zip]")) + "\"step.aspect_ratio\" = [2.0]\n", {},
        "sets 'step.aspect_ratio', which group(g).set sets (as 'step.width_m', its other spelling)"},
+      // friction_A and friction_a: one folder on macOS's and Windows' file systems.
+      {"labels differing only in case", "[study]\nname = \"s\"\n" + site + "[[group]]\nname = \"friction\"\n"
+       "labels = [\"A\", \"a\"]\n[group.zip]\n\"material.friction_angle_deg\" = [25.0, 40.0]\n", {},
+       "makes a case named \"friction_a\", which differs from the case \"friction_A\" only in letter case"},
       {"key in zip and cross", "[study]\nname = \"s\"\n" + site + group + "[group.cross]\n\"grid.cell_size_m\" = [0.05]\n", {},
        "key 'group(g).cross': sets 'grid.cell_size_m', which group(g).zip sets"},
   };

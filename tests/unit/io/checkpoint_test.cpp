@@ -127,6 +127,7 @@ Checkpoint example_checkpoint(int n_points) {
   checkpoint.next_sample_time = 0.015;
   checkpoint.next_frame_time = 0.04;
   checkpoint.next_checkpoint_time = std::nextafter(0.25, 1.0);
+  checkpoint.cost = {1234.5 + 1.0 / 3.0, 2345.25 / 7.0, 3};
   checkpoint.outputs.frames = {{0.0, "frames/points_0000.vtp", 0}, {0.0, "frames/grid_0000.vti", 1},
                                {0.02, "frames/points_0001.vtp", 0}, {0.02, "frames/grid_0001.vti", 1}};
   checkpoint.outputs.n_frames = 2;
@@ -247,6 +248,9 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_TRUE(same_bits(a.next_sample_time, b.next_sample_time));
   EXPECT_TRUE(same_bits(a.next_frame_time, b.next_frame_time));
   EXPECT_TRUE(same_bits(a.next_checkpoint_time, b.next_checkpoint_time));
+  EXPECT_TRUE(same_bits(a.cost.wall_s, b.cost.wall_s));
+  EXPECT_TRUE(same_bits(a.cost.cpu_s, b.cost.cpu_s));
+  EXPECT_EQ(a.cost.sessions, b.cost.sessions);
   ASSERT_EQ(a.outputs.frames.size(), b.outputs.frames.size());
   for (std::size_t k = 0; k < a.outputs.frames.size(); ++k) {
     EXPECT_TRUE(same_bits(a.outputs.frames[k].time, b.outputs.frames[k].time));
