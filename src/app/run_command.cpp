@@ -450,6 +450,7 @@ int run(const RunOptions& options) {
   // and frame, so that a resumed run goes on exactly as the uninterrupted one.
   if (recorder.samples().back().step != simulation.n_steps()) recorder.sample(simulation, simulation.time_step_estimate());
   if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder, output.vtk);
+  outputs.finish(recorder);
   const double wall_time = session_wall();
   const io::RunCost cost = cost_with(wall_time);
   const metrics::Summary summary = recorder.summary(simulation, stop_reason);

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -28,6 +29,11 @@ struct RunOutputs::State {
   std::vector<std::string> log_lines;
   int n_frames = 0;
   double last_frame_time = -1.0;
+  // profiles.csv and timeseries.csv as last written: their rows then, and when (tables_due).
+  std::size_t profile_rows_written = 0;
+  std::size_t samples_written = 0;
+  std::chrono::steady_clock::time_point tables_written_at = std::chrono::steady_clock::now();
+  int table_writes = 0;
 };
 
 namespace {
@@ -35,6 +41,20 @@ namespace {
 Provenance as_vtk_provenance(const RunProvenance& p) {
   return {{"runout_version", p.version}, {"git_revision", p.git_revision}, {"config_hash", p.config_hash},
           {"date_utc", p.date_utc}, {"site_file", p.site_file}};
+}
+
+// profiles.csv and timeseries.csv are rewritten whole, atomically, so that a reader never sees a
+// torn file; rewritten at every frame, the bytes written grew with the square of the number of
+// frames (docs/robustness.md). So they are rewritten at a frame only when either has grown by a
+// quarter since it was last written, or ten seconds of wall time have passed, and always by
+// finish(). The sizes written then grow geometrically, and their sum stays below five times the
+// final files' (1 / (1 - 1/1.25)), plus one rewrite each ten seconds; during a run the tables are
+// at most ten seconds or a fifth of their rows behind the frames.
+constexpr double table_growth = 0.25;
+constexpr std::chrono::seconds table_staleness{10};
+
+bool grown(std::size_t rows, std::size_t rows_written) {
+  return static_cast<double>(rows) >= (1.0 + table_growth) * static_cast<double>(rows_written) && rows > rows_written;
 }
 
 std::string frame_name(const char* stem, int index) {
@@ -99,8 +119,7 @@ void RunOutputs::resume(const WrittenOutputs& written, const metrics::Recorder& 
   }
   for (const auto& file : later_frames) fs::remove(file);
   state_->profile_rows = written.profile_rows;
-  write_csv_atomically(folder_ / "profiles.csv", {"time_s", "x_m", "thickness_m", "surface_m"}, state_->profile_rows);
-  write_timeseries(recorder);
+  write_tables(recorder);
 }
 
 void RunOutputs::continue_log() {
@@ -145,9 +164,26 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
   for (std::size_t k = 0; k < profile.thickness.size(); ++k) {
     state_->profile_rows.push_back({time, profile.bin_center(k), profile.thickness[k], profile.surface[k]});
   }
+  const State& s = *state_;
+  if (grown(s.profile_rows.size(), s.profile_rows_written) || grown(recorder.samples().size(), s.samples_written) ||
+      std::chrono::steady_clock::now() - s.tables_written_at >= table_staleness) {
+    write_tables(recorder);
+  }
+}
+
+void RunOutputs::finish(const metrics::Recorder& recorder) {
+  if (state_->profile_rows.size() != state_->profile_rows_written || recorder.samples().size() != state_->samples_written) {
+    write_tables(recorder);
+  }
+}
+
+void RunOutputs::write_tables(const metrics::Recorder& recorder) {
   write_csv_atomically(folder_ / "profiles.csv", {"time_s", "x_m", "thickness_m", "surface_m"}, state_->profile_rows);
   write_timeseries(recorder);
-  write_log();
+  state_->profile_rows_written = state_->profile_rows.size();
+  state_->samples_written = recorder.samples().size();
+  state_->tables_written_at = std::chrono::steady_clock::now();
+  ++state_->table_writes;
 }
 
 void RunOutputs::write_vtk_frame(const core::Simulation& simulation, const metrics::Recorder& recorder) {
@@ -279,6 +315,7 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
            step_time > 0.0 ? static_cast<double>(phases.steps) * static_cast<double>(simulation.points().size()) / step_time
                            : 0.0)
       .set("phase_seconds", phase_seconds)
+      .set("table_writes", state_->table_writes)
       .set("peak_rss_bytes", static_cast<double>(usage.ru_maxrss) * 1024.0);
   JsonObject root;
   root.set("site", scene.config.name)

@@ -62,9 +62,11 @@ class RunOutputs {
 
   void write_terrain(const core::Simulation& simulation);
   // A frame of every point field and of the grid, appended to run.pvd (unless `vtk` is false:
-  // output.vtk); the deposit profile at this time joins profiles.csv; timeseries.csv and run.log
-  // are brought up to date.
+  // output.vtk); the deposit profile at this time joins profiles.csv, which with timeseries.csv is
+  // written again when it has grown by a quarter or ten seconds have passed (run_outputs.cpp).
   void write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder, bool vtk = true);
+  // profiles.csv and timeseries.csv brought up to date: at the end of a run, before metrics.json.
+  void finish(const metrics::Recorder& recorder);
   // `cost`: the whole run's, over every session; `session_wall_s`: this session's part of it.
   void write_metrics(const metrics::Summary& summary, const core::RelaxationReport& relaxation, const RunCost& cost,
                      double session_wall_s, const core::Simulation& simulation);
@@ -77,6 +79,7 @@ class RunOutputs {
 
  private:
   void write_vtk_frame(const core::Simulation& simulation, const metrics::Recorder& recorder);
+  void write_tables(const metrics::Recorder& recorder);
   void write_timeseries(const metrics::Recorder& recorder);
   void write_log();
   struct State;

@@ -30,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -622,6 +623,47 @@ TEST(NoVtk, ProfilesAreWrittenAtEveryFrameTimeAsWithFrames) {
   EXPECT_EQ(read_whole_file(scratch.path() / "false" / "profiles.csv"), read_whole_file(scratch.path() / "true" / "profiles.csv"));
   EXPECT_TRUE(fs::exists(scratch.path() / "true" / "frames" / "points_0001.vtp"));
   EXPECT_FALSE(fs::exists(scratch.path() / "false" / "frames" / "points_0001.vtp"));
+}
+
+// Frames every 0.0005 s over tiny_step's 0.05 s, samples as often: about a hundred frames. The
+// tables end whole (every frame's profile and every sample, the last at the run's end), while
+// profiles.csv and timeseries.csv are rewritten far fewer times than there are frames: a table is
+// rewritten at a frame only when it has grown by a quarter since last written (or ten seconds have
+// passed), so between two rewrites one of the two tables grew by 1.25 at least. Both grow from one
+// frame's (one sample's) rows to about a hundred times that, so each can trigger at most
+// ln(102) / ln(1.25) = 20.7, i.e. 20 rewrites after its first; with the first, the one at the end
+// and one each ten seconds of wall time, at most 43 + wall / 10 s. Rewritten at every frame, as
+// before, they were written about 101 times.
+TEST(ManyFrames, TheTablesEndWholeAndAreRewrittenFarFewerTimesThanFrames) {
+  ScratchFolder scratch("many_frames");
+  const fs::path out = scratch.path() / "out";
+  const ProcessResult result = run_runout({"run", test_data("sites/tiny_step").string(), "-q", "-o", out.string(), "--set",
+                                           "output.vtk=false", "--set", "output.frame_interval_s=0.0005", "--set",
+                                           "output.sample_interval_s=0.0005"},
+                                          scratch.path());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const json metrics = json::parse(read_whole_file(out / "metrics.json"));
+  const double run_end = metrics["end_time_s"].get<double>();
+  // A frame at release and one at the first step at or past each k 0.0005 s, k = 1 ... 100 (the
+  // step, at most 1.635e-4 s, is shorter than the interval); the last at the run's end. One more
+  // or less where 100 x 0.0005 rounds against the run's end.
+  const CsvTable profiles = read_csv(out / "profiles.csv");
+  std::map<double, int> rows_at;
+  for (const auto& row : profiles.rows) ++rows_at[row[profiles.column("time_s")]];
+  EXPECT_GE(rows_at.size(), 100u);
+  EXPECT_LE(rows_at.size(), 102u);
+  ASSERT_FALSE(rows_at.empty());
+  EXPECT_EQ(rows_at.begin()->first, 0.0);
+  EXPECT_EQ(rows_at.rbegin()->first, run_end);
+  for (const auto& [time, rows] : rows_at) EXPECT_EQ(rows, rows_at.begin()->second) << "the profile at t = " << time;
+  const CsvTable timeseries = read_csv(out / "timeseries.csv");
+  ASSERT_FALSE(timeseries.rows.empty());
+  EXPECT_GE(timeseries.rows.size(), 101u);
+  EXPECT_EQ(timeseries.rows.back()[timeseries.column("time_s")], run_end);
+  EXPECT_EQ(timeseries.rows.back()[timeseries.column("step")], metrics["n_steps"].get<double>());
+  const int writes = metrics["performance"]["table_writes"].get<int>();
+  EXPECT_GE(writes, 2);
+  EXPECT_LE(writes, 43 + static_cast<int>(metrics["wall_time_s"].get<double>() / 10.0)) << writes;
 }
 
 // A gate removed later than t = 0 (walls.gate_removal_time_s = 0.2 s): the column stands still
