@@ -334,10 +334,12 @@ int run(const RunOptions& options) {
   const double cpu_start = process_cpu_seconds();
   // The run's cost so far: the earlier sessions' (to the checkpoint resumed from) and this one's.
   const io::RunCost earlier = resuming ? resumed->cost : io::RunCost{};
-  const auto session_wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
-  const auto cost_with = [&](double session_wall_s) {
-    return io::RunCost{earlier.wall_s + session_wall_s, earlier.cpu_s + (process_cpu_seconds() - cpu_start),
-                       earlier.sessions + 1};
+  const auto this_session = [&] {
+    return io::RunCost{std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(),
+                       process_cpu_seconds() - cpu_start, 1};
+  };
+  const auto whole_run = [&](const io::RunCost& session) {
+    return io::RunCost{earlier.wall_s + session.wall_s, earlier.cpu_s + session.cpu_s, earlier.sessions + 1};
   };
   core::RelaxationReport relaxation;
   if (resuming) {
@@ -379,7 +381,7 @@ int run(const RunOptions& options) {
     checkpoint.next_frame_time = schedule.next_frame;
     checkpoint.next_checkpoint_time = schedule.next_checkpoint;
     checkpoint.outputs = outputs.written();
-    checkpoint.cost = cost_with(session_wall());
+    checkpoint.cost = whole_run(this_session());
     io::write_checkpoint(checkpoint_file, checkpoint, simulation.points());
   };
   if (resuming) {
@@ -444,6 +446,15 @@ int run(const RunOptions& options) {
     // The step that failed left the points as they were before it (core's guarantee), so this is
     // the last good state, kept for inspection (docs/checkpoint.md).
     save_checkpoint(io::RunStatus::failed, stop_reason);
+  } catch (...) {
+    // An output that could not be written, or memory run out: the tables as far as the run got
+    // (they may lag behind the frames; RunOutputs::write_frame) before the error is reported.
+    try {
+      outputs.finish(recorder);
+    } catch (...) {
+      // the error on its way out says what could not be written
+    }
+    throw;
   }
   progress.finish();
   // The checkpoints of an interrupted or failed run were written above, before this last sample
@@ -451,12 +462,12 @@ int run(const RunOptions& options) {
   if (recorder.samples().back().step != simulation.n_steps()) recorder.sample(simulation, simulation.time_step_estimate());
   if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder, output.vtk);
   outputs.finish(recorder);
-  const double wall_time = session_wall();
-  const io::RunCost cost = cost_with(wall_time);
+  const io::RunCost session = this_session();
+  const io::RunCost cost = whole_run(session);
   const metrics::Summary summary = recorder.summary(simulation, stop_reason);
-  outputs.write_metrics(summary, relaxation, cost, wall_time, simulation);
+  outputs.write_metrics(summary, relaxation, cost, session, simulation);
   if (output.summary_png) outputs.write_summary_figure(simulation, recorder, summary);
-  const std::string text = summary_text(summary, cost, wall_time);
+  const std::string text = summary_text(summary, cost, session.wall_s);
   outputs.log(text);
   // The finished checkpoint last: a run killed before it still has its last periodic checkpoint,
   // which --resume takes to write the end again, where one killed after a finished checkpoint but

@@ -10,8 +10,8 @@
 // Parallel over MPI ranks (ARCHITECTURE.md, "Scale"): `mpirun -n N runout study ...` gives each
 // rank a fixed share of the cases, balanced by their estimated cost (point-updates), the longest
 // first (each rank then runs its share cheapest first); the ranks share nothing but the file
-// system, the lock of OUT that rank 0 holds for them all (StudyLock) and a reduction before rank 0
-// writes the tables. Without a launcher runout does not start MPI and runs every case itself.
+// system, the lock of OUT that rank 0 holds for them all (StudyLock, its outcome broadcast) and a
+// reduction before rank 0 writes the tables. Without a launcher runout does not start MPI and runs every case itself.
 #include <fcntl.h>
 #include <mpi.h>
 #include <sys/file.h>
@@ -89,6 +89,15 @@ class Ranks {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
+  // Rank 0's text, on every rank.
+  std::string broadcast(const std::string& text) const {
+    if (!active_) return text;
+    long long length = static_cast<long long>(text.size());
+    MPI_Bcast(&length, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+    std::string received = rank_ == 0 ? text : std::string(static_cast<std::size_t>(length), '\0');
+    if (length > 0) MPI_Bcast(received.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD);
+    return received;
+  }
   // A rank that cannot go on stops them all rather than leave the others at the barrier.
   [[noreturn]] void abort(int status) const {
     if (active_) MPI_Abort(MPI_COMM_WORLD, status);
@@ -104,7 +113,9 @@ class Ranks {
 // OUT/study.lock, held (flock) by the one study that writes into OUT: a second `runout study` on
 // the same folder, from another terminal or a job run twice, would otherwise run the same cases
 // into the same folders at once. The kernel drops the lock when the process ends, however it ends,
-// so a killed study leaves no lock to clear; the file stays, saying who held it last.
+// so a killed study leaves no lock to clear; the file stays, saying who held it last. On a file
+// system without locks (Lustre mounted noflock, NFS without its lock daemon) the study goes on
+// unlocked and says so: refusing would leave it no way to run where studies run most.
 class StudyLock {
  public:
   explicit StudyLock(const fs::path& folder) {
@@ -113,6 +124,12 @@ class StudyLock {
     if (fd_ < 0) throw InputError("cannot open " + file.string() + ": " + std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
+      if (error == ENOLCK || error == ENOSYS || error == EOPNOTSUPP) {
+        std::cerr << "warning: cannot lock " << file.string() << " (" << std::strerror(error)
+                  << ": the file system has no locks); going on unlocked: see that no other study writes into "
+                  << folder.string() << "\n";
+        return;
+      }
       std::string holder;
       std::ifstream(file) >> std::noskipws >> holder;  // one word: pid@host
       ::close(fd_);
@@ -403,7 +420,7 @@ bool reached_domain_end(const fs::path& case_folder) {
 void write_tables(const fs::path& folder, const std::vector<PlannedCase>& cases) {
   std::ostringstream csv;
   std::ostringstream markdown;
-  csv << "case,group,label,status,stop_reason," << joined(metric_columns, ",") << ",cpu_time_s,overrides\n";
+  csv << "case,group,label,status,stop_reason," << joined(metric_columns, ",") << ",cpu_time_s,sessions,overrides\n";
   markdown << "| case | status | a | delta_L (m) | H_fin (m) | t_fin (s) | volume change | points | steps | wall (s) |\n"
            << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& entry : cases) {
@@ -434,8 +451,14 @@ void write_tables(const fs::path& folder, const std::vector<PlannedCase>& cases)
     csv << csv_field(entry.study_case.id) << "," << csv_field(entry.study_case.group) << ","
         << csv_field(entry.study_case.label) << "," << status << "," << csv_field(stop_reason);
     for (const auto& column : metric_columns) csv << "," << csv_field(metric_text(metrics, column));
-    const std::string cpu = recorded.is_object() ? metric_text(recorded, "cpu_time_s") : "";
-    csv << "," << cpu << "," << csv_field(joined(entry.overrides, ";")) << "\n";
+    // The run's own account of its cost where it has one (metrics.json, since checkpoint format 5:
+    // every session, also one resumed by hand with `runout run --resume`), else the study's record
+    // (a case that failed before release; runs of earlier versions, a resumed one's last session).
+    const auto cost = [&](const char* key) {
+      const std::string from_run = metric_text(metrics, key);
+      return !from_run.empty() || !recorded.is_object() ? from_run : metric_text(recorded, key);
+    };
+    csv << "," << cost("cpu_time_s") << "," << cost("sessions") << "," << csv_field(joined(entry.overrides, ";")) << "\n";
     markdown << "| " << entry.study_case.id << " | " << status << " | " << metric_text(metrics, "aspect_ratio") << " | "
              << metric_text(metrics, "delta_L_m") << (reached_domain_end(metrics) ? " (the domain's end)" : "") << " | "
              << metric_text(metrics, "H_fin_m") << " | "
@@ -478,7 +501,9 @@ void print_plan(const config::StudyConfig& study, const std::vector<PlannedCase>
   }
 }
 
-int study(const StudyOptions& options, const Ranks& ranks) {
+// `every_rank_stopped`: set when every rank returns the same status having decided it together (no
+// rank is left in a collective), so that run_study need not abort the others.
+int study(const StudyOptions& options, const Ranks& ranks, bool& every_rank_stopped) {
   const config::StudyConfig study = config::load_study(options.study);
   std::vector<PlannedCase> cases = plan(study, options);
   assign_ranks(cases, ranks.size());
@@ -491,20 +516,29 @@ int study(const StudyOptions& options, const Ranks& ranks) {
     return exit_ok;
   }
   for (PlannedCase& entry : cases) as_last_run(entry, study, folder);
-  // Rank 0 holds the lock for all the ranks; they go on only when it has it.
+  // Rank 0 holds the lock for all the ranks; they go on only when it has it, and stop together,
+  // with its reason printed once, when it has not.
   std::unique_ptr<StudyLock> lock;
-  std::string lock_error;
+  std::string refusal;
   if (ranks.rank() == 0) {
     try {
       create_output_folder(folder);
       lock = std::make_unique<StudyLock>(folder);
       create_output_folder(folder / "cases");
     } catch (const InputError& error) {
-      lock_error = error.what();
+      refusal = error.what();
     }
   }
-  if (ranks.max(lock_error.empty() ? 0 : 1) != 0) {
-    throw InputError(lock_error.empty() ? "rank 0 could not take " + (folder / "study.lock").string() : lock_error);
+  refusal = ranks.broadcast(refusal);
+  if (!refusal.empty()) {
+    if (ranks.rank() == 0) std::cerr << "error: " << refusal << "\n";
+    every_rank_stopped = true;
+    return exit_bad_input;
+  }
+  if (const char* hold = std::getenv("RUNOUT_DEBUG_STUDY_HOLD"); hold != nullptr && ranks.rank() == 0) {
+    // A test's hook (study_command_test.cpp): holding the lock, wait (at most two minutes) until
+    // the file named exists, so that a second study can be started against this one.
+    for (int k = 0; k < 6000 && !fs::exists(hold); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
   int status = exit_ok;
@@ -583,11 +617,13 @@ int study(const StudyOptions& options, const Ranks& ranks) {
 
 int run_study(const StudyOptions& options) {
   const Ranks ranks;
+  bool every_rank_stopped = false;
   const int status = guarded([&] {
     config::reject_repeated_overrides(options.overrides);
-    return study(options, ranks);
+    return study(options, ranks, every_rank_stopped);
   });
-  if (ranks.size() > 1 && status != exit_ok && status != exit_simulation_failed && status != exit_interrupted) {
+  if (ranks.size() > 1 && !every_rank_stopped && status != exit_ok && status != exit_simulation_failed &&
+      status != exit_interrupted) {
     ranks.abort(status);
   }
   return status;

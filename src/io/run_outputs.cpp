@@ -33,6 +33,7 @@ struct RunOutputs::State {
   std::size_t profile_rows_written = 0;
   std::size_t samples_written = 0;
   std::chrono::steady_clock::time_point tables_written_at = std::chrono::steady_clock::now();
+  std::chrono::duration<double> table_write_time{0.0};  // of the last rewrite
   int table_writes = 0;
 };
 
@@ -46,12 +47,14 @@ Provenance as_vtk_provenance(const RunProvenance& p) {
 // profiles.csv and timeseries.csv are rewritten whole, atomically, so that a reader never sees a
 // torn file; rewritten at every frame, the bytes written grew with the square of the number of
 // frames (docs/robustness.md). So they are rewritten at a frame only when either has grown by a
-// quarter since it was last written, or ten seconds of wall time have passed, and always by
-// finish(). The sizes written then grow geometrically, and their sum stays below five times the
-// final files' (1 / (1 - 1/1.25)), plus one rewrite each ten seconds; during a run the tables are
-// at most ten seconds or a fifth of their rows behind the frames.
+// quarter since it was last written, or when ten seconds of wall time have passed and twenty times
+// the last rewrite's own time, and always by finish(). The sizes written by growth then rise
+// geometrically, their sum below five times the final files' (1 / (1 - 1/1.25)); the rewrites by
+// time take at most a twentieth of the wall time. During a run the tables are at most a fifth of
+// their rows, or ten seconds (twenty rewrites' time), behind the frames.
 constexpr double table_growth = 0.25;
-constexpr std::chrono::seconds table_staleness{10};
+constexpr std::chrono::duration<double> table_staleness{10.0};
+constexpr double table_write_share = 1.0 / 20.0;
 
 bool grown(std::size_t rows, std::size_t rows_written) {
   return static_cast<double>(rows) >= (1.0 + table_growth) * static_cast<double>(rows_written) && rows > rows_written;
@@ -165,8 +168,9 @@ void RunOutputs::write_frame(const core::Simulation& simulation, const metrics::
     state_->profile_rows.push_back({time, profile.bin_center(k), profile.thickness[k], profile.surface[k]});
   }
   const State& s = *state_;
+  const auto since_written = std::chrono::steady_clock::now() - s.tables_written_at;
   if (grown(s.profile_rows.size(), s.profile_rows_written) || grown(recorder.samples().size(), s.samples_written) ||
-      std::chrono::steady_clock::now() - s.tables_written_at >= table_staleness) {
+      (since_written >= table_staleness && since_written >= s.table_write_time / table_write_share)) {
     write_tables(recorder);
   }
 }
@@ -178,11 +182,13 @@ void RunOutputs::finish(const metrics::Recorder& recorder) {
 }
 
 void RunOutputs::write_tables(const metrics::Recorder& recorder) {
+  const auto start = std::chrono::steady_clock::now();
   write_csv_atomically(folder_ / "profiles.csv", {"time_s", "x_m", "thickness_m", "surface_m"}, state_->profile_rows);
   write_timeseries(recorder);
   state_->profile_rows_written = state_->profile_rows.size();
   state_->samples_written = recorder.samples().size();
   state_->tables_written_at = std::chrono::steady_clock::now();
+  state_->table_write_time = state_->tables_written_at - start;
   ++state_->table_writes;
 }
 
@@ -270,7 +276,7 @@ void RunOutputs::write_timeseries(const metrics::Recorder& recorder) {
 }
 
 void RunOutputs::write_metrics(const metrics::Summary& s, const core::RelaxationReport& relaxation, const RunCost& cost,
-                               double session_wall_s, const core::Simulation& simulation) {
+                               const RunCost& session, const core::Simulation& simulation) {
   const auto& scene = simulation.scene();
   const double g = scene.gravity.norm();
   JsonObject normalised;
@@ -352,7 +358,8 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("wall_time_s", cost.wall_s)
       .set("cpu_time_s", cost.cpu_s)
       .set("sessions", cost.sessions)
-      .set("wall_time_this_session_s", session_wall_s)
+      .set("wall_time_this_session_s", session.wall_s)
+      .set("cpu_time_this_session_s", session.cpu_s)
       .set("performance", performance)
       .set("provenance", provenance);
   write_json_atomically(folder_ / "metrics.json", root);

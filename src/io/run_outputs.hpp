@@ -63,13 +63,14 @@ class RunOutputs {
   void write_terrain(const core::Simulation& simulation);
   // A frame of every point field and of the grid, appended to run.pvd (unless `vtk` is false:
   // output.vtk); the deposit profile at this time joins profiles.csv, which with timeseries.csv is
-  // written again when it has grown by a quarter or ten seconds have passed (run_outputs.cpp).
+  // written again when it has grown by a quarter or ten seconds have passed (run_outputs.cpp: and
+  // twenty times its last rewrite's time).
   void write_frame(const core::Simulation& simulation, const metrics::Recorder& recorder, bool vtk = true);
   // profiles.csv and timeseries.csv brought up to date: at the end of a run, before metrics.json.
   void finish(const metrics::Recorder& recorder);
-  // `cost`: the whole run's, over every session; `session_wall_s`: this session's part of it.
+  // `cost`: the whole run's, over every session; `session`: this session's part of it.
   void write_metrics(const metrics::Summary& summary, const core::RelaxationReport& relaxation, const RunCost& cost,
-                     double session_wall_s, const core::Simulation& simulation);
+                     const RunCost& session, const core::Simulation& simulation);
   void write_summary_figure(const core::Simulation& simulation, const metrics::Recorder& recorder,
                             const metrics::Summary& summary);
   void log(const std::string& line);

@@ -60,6 +60,8 @@ using testing::read_whole_file;
 using testing::run_runout;
 using testing::ScratchFolder;
 using testing::snapshot;
+using testing::start_runout;
+using testing::wait_for;
 using testing::test_data;
 
 constexpr long expected_points = 128;  // tiny_step: (0.2 / 0.05) (0.4 / 0.05) 2^2
@@ -84,7 +86,7 @@ class InterruptAtStep {
 
 json metrics_without_session(const fs::path& output) {
   json metrics = json::parse(read_whole_file(output / "metrics.json"));
-  for (const char* cost : {"wall_time_s", "cpu_time_s", "sessions", "wall_time_this_session_s"}) metrics.erase(cost);
+  for (const char* cost : {"wall_time_s", "cpu_time_s", "sessions", "wall_time_this_session_s", "cpu_time_this_session_s"}) metrics.erase(cost);
   metrics.erase("provenance");
   metrics.erase("performance");  // timings and memory of this process
   return metrics;
@@ -175,7 +177,8 @@ TEST_F(CheckpointResume, InterruptedTwiceAndResumedEndsAsTheUninterruptedRun) {
   expect_same_run(reference(), output);
   // The run's cost adds up over its three sessions: each checkpoint carries the cost so far, the
   // second's beyond the first's by the second session's time, and metrics.json's whole is the
-  // second checkpoint's and the last session's (to rounding: one sum of two doubles).
+  // second checkpoint's and the last session's: the same sum of two doubles, so equal to the bit
+  // (the JSON keeps a double's shortest round-trip digits).
   EXPECT_EQ(at_first.cost.sessions, 1);
   EXPECT_EQ(at_second.cost.sessions, 2);
   EXPECT_GT(at_first.cost.wall_s, 0.0);
@@ -183,10 +186,11 @@ TEST_F(CheckpointResume, InterruptedTwiceAndResumedEndsAsTheUninterruptedRun) {
   EXPECT_GE(at_second.cost.cpu_s, at_first.cost.cpu_s);
   const json metrics = json::parse(read_whole_file(output / "metrics.json"));
   EXPECT_EQ(metrics["sessions"].get<int>(), 3);
-  const double session = metrics["wall_time_this_session_s"].get<double>();
-  EXPECT_GT(session, 0.0);
-  EXPECT_NEAR(metrics["wall_time_s"].get<double>(), at_second.cost.wall_s + session, 1e-12 * (at_second.cost.wall_s + session));
-  EXPECT_GE(metrics["cpu_time_s"].get<double>(), at_second.cost.cpu_s);
+  const double session_wall = metrics["wall_time_this_session_s"].get<double>();
+  const double session_cpu = metrics["cpu_time_this_session_s"].get<double>();
+  EXPECT_GT(session_wall, 0.0);
+  EXPECT_EQ(metrics["wall_time_s"].get<double>(), at_second.cost.wall_s + session_wall);
+  EXPECT_EQ(metrics["cpu_time_s"].get<double>(), at_second.cost.cpu_s + session_cpu);
   // run.log tells the whole story: both interruptions and both resumptions.
   const std::string log = read_whole_file(output / "run.log");
   EXPECT_NE(log.find("resumed from checkpoint.h5 at t = "), std::string::npos) << log;
@@ -362,34 +366,6 @@ TEST_F(CheckpointResume, AFailedRunKeepsItsLastGoodStateAndIsNotResumed) {
 }
 
 // ---- killed at random moments ------------------------------------------------------------------
-
-// Starts RUNOUT_EXE with `arguments` in `folder`, output to /dev/null; returns its pid.
-pid_t start_runout(const std::vector<std::string>& arguments, const fs::path& folder) {
-  std::vector<std::string> argv_text{RUNOUT_EXE};
-  argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
-  std::vector<char*> argv;
-  for (auto& text : argv_text) argv.push_back(text.data());
-  argv.push_back(nullptr);
-  const pid_t child = ::fork();
-  if (child == 0) {
-    const int null = ::open("/dev/null", O_RDWR);
-    if (null < 0 || ::dup2(null, STDIN_FILENO) < 0 || ::dup2(null, STDOUT_FILENO) < 0 ||
-        ::dup2(null, STDERR_FILENO) < 0 || ::chdir(folder.c_str()) != 0) {
-      ::_exit(127);
-    }
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return child;
-}
-
-// Waits for the process; its exit status, or 128 + the signal that killed it.
-int wait_for(pid_t child) {
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 // run.log of the run in `output`, or "" while it does not exist yet.
 std::string read_log_if_any(const fs::path& output) {

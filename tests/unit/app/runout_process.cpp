@@ -26,6 +26,33 @@ fs::path unique_temporary(const std::string& label) {
 
 }  // namespace
 
+int start_runout(const std::vector<std::string>& arguments, const fs::path& working_folder) {
+  std::vector<std::string> argv_text{RUNOUT_EXE};
+  argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& text : argv_text) argv.push_back(text.data());
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child < 0) throw std::system_error(errno, std::generic_category(), "fork");
+  if (child == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    if (null < 0 || ::dup2(null, STDIN_FILENO) < 0 || ::dup2(null, STDOUT_FILENO) < 0 ||
+        ::dup2(null, STDERR_FILENO) < 0 || ::chdir(working_folder.c_str()) != 0) {
+      ::_exit(127);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return child;
+}
+
+int wait_for(int pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
 ProcessResult run_runout(const std::vector<std::string>& arguments, const fs::path& working_folder, double timeout_s) {
   return run_program(RUNOUT_EXE, arguments, working_folder, timeout_s);
 }

@@ -24,6 +24,12 @@ ProcessResult run_runout(const std::vector<std::string>& arguments, const std::f
 ProcessResult run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments,
                           const std::filesystem::path& working_folder, double timeout_s = 120.0);
 
+// Starts RUNOUT_EXE with `arguments` in `working_folder`, stdin, stdout and stderr on /dev/null, and
+// returns at once with its pid (for a test that acts while it runs); wait_for() waits for it and
+// gives its exit status, or 128 + the signal that killed it.
+int start_runout(const std::vector<std::string>& arguments, const std::filesystem::path& working_folder);
+int wait_for(int pid);
+
 // A fresh folder for one test, removed with everything in it when the test ends.
 class ScratchFolder {
  public:

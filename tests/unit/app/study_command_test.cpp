@@ -10,19 +10,21 @@
 // - a bad study file, a case whose overrides the site rejects, an unknown --group or --case, or a
 //   --case outside the --group given: status 2, a message naming the file and line or the case,
 //   and nothing written.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/file.h>
-#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "io/checkpoint.hpp"
 #include "unit/app/runout_process.hpp"
 
 namespace runout::app {
@@ -66,7 +68,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> expected_cas
 
 json numbers_of(const fs::path& run) {
   json metrics = json::parse(read_whole_file(run / "metrics.json"));
-  for (const char* cost : {"wall_time_s", "cpu_time_s", "sessions", "wall_time_this_session_s"}) metrics.erase(cost);
+  for (const char* cost : {"wall_time_s", "cpu_time_s", "sessions", "wall_time_this_session_s", "cpu_time_this_session_s"}) metrics.erase(cost);
   metrics.erase("provenance");
   metrics.erase("performance");
   return metrics;
@@ -166,6 +168,7 @@ TEST(Study, AnInterruptedStudyResumesToTheSameNumbers) {
   ::unsetenv("RUNOUT_DEBUG_SIGINT_AT_STEP");
   ASSERT_EQ(interrupted.exit_status, 130) << interrupted.out << interrupted.err;
   EXPECT_FALSE(fs::exists(scratch / "cut" / "cases" / "size_2")) << "the study went on after the interrupt";
+  const io::RunCost before_resume = io::read_checkpoint(scratch / "cut" / "cases" / "size_1" / "checkpoint.h5").cost;
   const auto resumed = run_runout({"study", (scratch / "tiny.toml").string(), "-o", (scratch / "cut").string(),
                                    "--group", "size"}, scratch.path());
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
@@ -174,38 +177,85 @@ TEST(Study, AnInterruptedStudyResumesToTheSameNumbers) {
     EXPECT_EQ(numbers_of(scratch / "whole" / "cases" / id), numbers_of(scratch / "cut" / "cases" / id)) << id;
   }
   // The resumed case's cost is of both sessions (cases.csv's cpu_time_s, error against cost in
-  // docs/validation.md): the first's to its checkpoint, then this one's.
+  // docs/validation.md): the first's to the checkpoint it was resumed from, then this one's (the
+  // same sum of two doubles: equal to the bit).
   const json cost = json::parse(read_whole_file(scratch / "cut" / "cases" / "size_1" / "study_case.json"));
   EXPECT_EQ(cost["sessions"].get<int>(), 2) << cost;
-  EXPECT_GT(cost["wall_time_s"].get<double>(), cost["wall_time_this_session_s"].get<double>()) << cost;
-  EXPECT_GE(cost["cpu_time_s"].get<double>(), cost["cpu_time_this_session_s"].get<double>()) << cost;
+  EXPECT_GT(before_resume.cpu_s, 0.0);
+  EXPECT_EQ(cost["wall_time_s"].get<double>(), before_resume.wall_s + cost["wall_time_this_session_s"].get<double>()) << cost;
+  EXPECT_EQ(cost["cpu_time_s"].get<double>(), before_resume.cpu_s + cost["cpu_time_this_session_s"].get<double>()) << cost;
   EXPECT_EQ(json::parse(read_whole_file(scratch / "cut" / "cases" / "size_2" / "study_case.json"))["sessions"].get<int>(), 1);
+  // cases.csv lists the run's own account of it (metrics.json), over both sessions, to the table's
+  // ten significant digits.
+  const json metrics = json::parse(read_whole_file(scratch / "cut" / "cases" / "size_1" / "metrics.json"));
+  const auto lines = csv_lines(scratch / "cut" / "cases.csv");
+  const auto cells = [](const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream stream(line);
+    for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+    return fields;
+  };
+  const auto header = cells(lines.at(0));
+  const auto row = std::find_if(lines.begin(), lines.end(), [](const std::string& l) { return l.rfind("size_1,", 0) == 0; });
+  ASSERT_NE(row, lines.end());
+  const auto fields = cells(*row);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(column("sessions"), fields.size());
+  EXPECT_EQ(fields[column("sessions")], "2");
+  const double listed = std::stod(fields[column("cpu_time_s")]);
+  EXPECT_NEAR(listed, metrics["cpu_time_s"].get<double>(), 1e-9 * metrics["cpu_time_s"].get<double>()) << *row;
 }
 
-// A second study on a folder that one is writing into is refused (status 2, nothing written) while
-// the first holds OUT/study.lock; here this test's process holds it, as another runout would.
+// A second study on a folder that one is writing into is refused (status 2, nothing written, the
+// holder named) while the first runs, and the first goes on to its end. The first is held just
+// after it took OUT/study.lock (RUNOUT_DEBUG_STUDY_HOLD: until the file named exists), so that
+// the second meets it running, whatever the machine's speed.
 TEST(Study, ASecondStudyOnTheSameFolderIsRefusedWhileTheFirstRuns) {
   ScratchFolder scratch("study_lock");
   write_whole_file(scratch / "tiny.toml", study_text());
-  fs::create_directories(scratch / "out");
-  const fs::path lock_file = scratch / "out" / "study.lock";
-  write_whole_file(lock_file, "4242@otherhost\n");
-  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CLOEXEC);
-  ASSERT_GE(fd, 0);
-  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
-  const auto before = snapshot(scratch / "out");
-  const std::vector<std::string> arguments = {"study", (scratch / "tiny.toml").string(), "-o", (scratch / "out").string(),
+  const fs::path out = scratch / "out";
+  const fs::path go = scratch / "go";
+  const std::vector<std::string> arguments = {"study", (scratch / "tiny.toml").string(), "-o", out.string(),
                                               "--group", "friction"};
+  ::setenv("RUNOUT_DEBUG_STUDY_HOLD", go.c_str(), 1);
+  const int first = testing::start_runout(arguments, scratch.path());
+  ::unsetenv("RUNOUT_DEBUG_STUDY_HOLD");
+  const std::string holder = std::to_string(first) + "@";
+  bool held = false;
+  for (int k = 0; k < 3000 && !held; ++k) {  // at most a minute
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    held = fs::exists(out / "study.lock") && read_whole_file(out / "study.lock").rfind(holder, 0) == 0;
+  }
+  ASSERT_TRUE(held) << "the first study did not take the lock";
+  const auto before = snapshot(out);
   const auto refused = run_runout(arguments, scratch.path());
   EXPECT_EQ(refused.exit_status, 2) << refused.out << refused.err;
-  EXPECT_NE(refused.err.find("another runout study (process 4242@otherhost) is writing into " + (scratch / "out").string()),
-            std::string::npos)
-      << refused.err;
-  EXPECT_TRUE(snapshot(scratch / "out") == before) << "the refused study wrote into the folder";
-  ::close(fd);  // the first study ends
+  EXPECT_NE(refused.err.find("another runout study (process " + holder), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find(") is writing into " + out.string()), std::string::npos) << refused.err;
+  EXPECT_TRUE(snapshot(out) == before) << "the refused study wrote into the folder";
+  // Under mpirun rank 0 finds the lock taken and every rank stops with status 2, the reason said
+  // once (no rank aborts the others: they decided together).
+  if (fs::exists(RUNOUT_MPIEXEC)) {
+    std::vector<std::string> mpi = {"-n", "2", "--oversubscribe", RUNOUT_EXE};
+    mpi.insert(mpi.end(), arguments.begin(), arguments.end());
+    const auto two = testing::run_program(RUNOUT_MPIEXEC, mpi, scratch.path(), 300.0);
+    EXPECT_EQ(two.exit_status, 2) << two.out << two.err;
+    const std::string reason = "another runout study (process " + holder;
+    const auto said = two.err.find(reason);
+    EXPECT_NE(said, std::string::npos) << two.err;
+    EXPECT_EQ(two.err.find(reason, said + 1), std::string::npos) << "said more than once: " << two.err;
+    EXPECT_EQ(two.err.find("MPI_ABORT"), std::string::npos) << two.err;
+    EXPECT_TRUE(snapshot(out) == before) << "the refused study under mpirun wrote into the folder";
+  }
+  write_whole_file(go, "");
+  EXPECT_EQ(testing::wait_for(first), 0);
+  EXPECT_TRUE(fs::exists(out / "cases" / "friction_phi40" / "metrics.json"));
+  // Once the first has ended the lock is free: the same command runs (and keeps both cases).
   const auto after = run_runout(arguments, scratch.path());
   EXPECT_EQ(after.exit_status, 0) << after.err;
-  EXPECT_TRUE(fs::exists(scratch / "out" / "cases" / "friction_phi40" / "metrics.json"));
+  EXPECT_NE(after.out.find("friction_phi40: done earlier, kept"), std::string::npos) << after.out;
 }
 
 // Under mpirun the two ranks share the cases (each runs some: study_case.json says which) and
