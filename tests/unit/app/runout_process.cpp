@@ -24,10 +24,11 @@ fs::path unique_temporary(const std::string& label) {
          ("runout_app_" + label + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
 }
 
-}  // namespace
-
-int start_runout(const std::vector<std::string>& arguments, const fs::path& working_folder) {
-  std::vector<std::string> argv_text{RUNOUT_EXE};
+// Forks and execs `program` with `arguments` in `working_folder`, stdin from /dev/null, stdout and
+// stderr into the files named; returns the child's pid.
+pid_t spawn(const fs::path& program, const std::vector<std::string>& arguments, const fs::path& working_folder,
+            const fs::path& out_file, const fs::path& err_file) {
+  std::vector<std::string> argv_text{program.string()};
   argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
   std::vector<char*> argv;
   for (auto& text : argv_text) argv.push_back(text.data());
@@ -35,15 +36,24 @@ int start_runout(const std::vector<std::string>& arguments, const fs::path& work
   const pid_t child = ::fork();
   if (child < 0) throw std::system_error(errno, std::generic_category(), "fork");
   if (child == 0) {
-    const int null = ::open("/dev/null", O_RDWR);
-    if (null < 0 || ::dup2(null, STDIN_FILENO) < 0 || ::dup2(null, STDOUT_FILENO) < 0 ||
-        ::dup2(null, STDERR_FILENO) < 0 || ::chdir(working_folder.c_str()) != 0) {
+    // Only async-signal-safe calls between fork and exec; any failure is reported as status 127.
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || err < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(out, STDOUT_FILENO) < 0 ||
+        ::dup2(err, STDERR_FILENO) < 0 || ::chdir(working_folder.c_str()) != 0) {
       ::_exit(127);
     }
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
   return child;
+}
+
+}  // namespace
+
+int start_runout(const std::vector<std::string>& arguments, const fs::path& working_folder) {
+  return spawn(RUNOUT_EXE, arguments, working_folder, "/dev/null", "/dev/null");
 }
 
 int wait_for(int pid) {
@@ -61,26 +71,7 @@ ProcessResult run_program(const fs::path& program, const std::vector<std::string
                           const fs::path& working_folder, double timeout_s) {
   const fs::path out_file = unique_temporary("stdout");
   const fs::path err_file = unique_temporary("stderr");
-  std::vector<std::string> argv_text{program.string()};
-  argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
-  std::vector<char*> argv;
-  for (auto& text : argv_text) argv.push_back(text.data());
-  argv.push_back(nullptr);
-
-  const pid_t child = ::fork();
-  if (child < 0) throw std::system_error(errno, std::generic_category(), "fork");
-  if (child == 0) {
-    // Only async-signal-safe calls between fork and exec; any failure is reported as status 127.
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || out < 0 || err < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(out, STDOUT_FILENO) < 0 ||
-        ::dup2(err, STDERR_FILENO) < 0 || ::chdir(working_folder.c_str()) != 0) {
-      ::_exit(127);
-    }
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
+  const pid_t child = spawn(program, arguments, working_folder, out_file, err_file);
 
   int wait_status = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
