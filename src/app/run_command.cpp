@@ -179,6 +179,8 @@ std::string summary_text(const metrics::Summary& s, const io::RunCost& cost, dou
   } else {
     text << "arrest: the front had not stopped by the end of the run\n";
   }
+  text << "Fahrboeschung " << s.fahrboeschung_deg << " deg (drop " << s.fahrboeschung_drop << " m over "
+       << s.fahrboeschung_reach << " m)\n";
   text << "volume change " << 100.0 * s.volume_relative_change << " %, mass change " << s.mass_relative_change << "\n";
   if (s.reached_domain_end()) text << "warning: " << domain_end_warning(s) << "\n";
   if (s.points_in_lines()) text << "warning: " << points_in_lines_warning(s) << "\n";

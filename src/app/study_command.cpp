@@ -378,7 +378,8 @@ std::string joined(const std::vector<std::string>& words, const std::string& sep
 
 // The columns of cases.csv taken from each case's metrics.json (dotted: nested keys).
 const std::vector<std::string> metric_columns = {
-    "aspect_ratio", "H_ini_m", "L_ini_m", "L_fin_m", "delta_L_m", "reached_domain_end", "front_mass99_m", "H_fin_m", "H_fin_back_wall_m",
+    "aspect_ratio", "H_ini_m", "L_ini_m", "L_fin_m", "delta_L_m", "reached_domain_end", "front_mass99_m",
+    "L_fin_at_half_threshold_m", "L_fin_at_double_threshold_m", "fahrboeschung_deg", "H_fin_m", "H_fin_back_wall_m",
     "t_fin_s", "t_c_s", "normalised.delta_L_over_L_ini", "normalised.H_fin_over_L_ini",
     "normalised.t_fin_over_sqrt_L_ini_over_g", "volume_relative_change", "mass_relative_change", "n_points", "n_cells",
     "n_steps", "cell_size_m", "end_time_s", "wall_time_s", "performance.threads"};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace runout::metrics {
 
@@ -92,6 +93,23 @@ Summary Recorder::summary(const core::Simulation& simulation, const std::string&
   out.t_c = t_c_;
   out.front_mass99 = final_fronts.mass99;
   out.farthest_point = final_fronts.farthest;
+  out.L_fin_half_threshold = fronts(points, final_profile, 0.5 * settings_.front_threshold * H_ini_).front;
+  out.L_fin_double_threshold = fronts(points, final_profile, 2.0 * settings_.front_threshold * H_ini_).front;
+  // The source's top: the highest top edge of the material at release (x_start; the half side from
+  // its initial area), and of the points within a tenth of a bin of that height the rearmost edge
+  // (the flow runs towards +x): for the step collapse the column's top at the back wall, (0, H_ini).
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < points.size(); ++p) top = std::max(top, points.x_start[p].y() + 0.5 * std::sqrt(points.volume0[p]));
+  double rear = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const double half = 0.5 * std::sqrt(points.volume0[p]);
+    if (points.x_start[p].y() + half >= top - 0.1 * bin_width_) rear = std::min(rear, points.x_start[p].x() - half);
+  }
+  out.fahrboeschung_drop = top - z_base_;
+  out.fahrboeschung_reach = out.L_fin - rear;
+  out.fahrboeschung_deg = out.fahrboeschung_reach > 0.0
+                              ? std::atan2(out.fahrboeschung_drop, out.fahrboeschung_reach) * 180.0 / std::numbers::pi
+                              : std::numeric_limits<double>::quiet_NaN();
   out.domain_end = x_min_ + n_bins_ * bin_width_;
   for (const auto& s : samples_) {
     if (s.fronts.farthest >= out.domain_end - bin_width_) {

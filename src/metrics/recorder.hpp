@@ -39,6 +39,14 @@ struct Summary {
   double t_fin = 0.0;                   // s, NaN when the front had not stopped by the end
   double t_c = 0.0;                     // s, sqrt(H_ini / g)
   double front_mass99 = 0.0, farthest_point = 0.0;  // m
+  // The final front at half and at twice metrics.front_threshold, m: how much L_fin hangs on the
+  // threshold (a thin tip near it flickers in and out of the front).
+  double L_fin_half_threshold = 0.0, L_fin_double_threshold = 0.0;
+  // Fahrboeschung (travel angle; ARCHITECTURE.md, "What a run reports"): atan(drop / reach) from
+  // the top of the source (the highest material at release, its rearmost point) to the deposit's
+  // distal end (the front at L_fin, on the base), deg; NaN when the reach is not positive.
+  double fahrboeschung_deg = 0.0;
+  double fahrboeschung_drop = 0.0, fahrboeschung_reach = 0.0;  // m
   // The far end of the domain in x (the grid's edge: the step collapse's end wall), m, and the first
   // sample time at which a point's edge came within one cell of it (the end then acts on the flow,
   // which it stops: L_fin and delta_L are the domain's, not the flow's), s; NaN when none did.

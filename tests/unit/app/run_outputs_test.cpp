@@ -263,6 +263,16 @@ TEST_F(TinyRun, MetricsAgreeWithTheSite) {
   EXPECT_GE(L_fin, width * (1.0 - settling));
   EXPECT_NEAR(m["delta_L_m"].get<double>(), L_fin - width, 1e-15);
   EXPECT_GT(m["H_fin_m"].get<double>(), 0.0);
+  // Fahrboeschung from the source's top, the column's top at the back wall (0, H_ini) at release
+  // (the relaxation settled it by strains below `settling`: the top by settling H_ini, the rear
+  // edge, held by the back wall, by at most settling L_ini), to (L_fin, 0) on the base.
+  const double drop = m["fahrboeschung_drop_m"].get<double>(), reach = m["fahrboeschung_reach_m"].get<double>();
+  EXPECT_NEAR(drop, height, settling * height);
+  EXPECT_NEAR(reach, L_fin, settling * width);
+  EXPECT_NEAR(m["fahrboeschung_deg"].get<double>(), std::atan2(drop, reach) * 180.0 / std::acos(-1.0), 1e-9);
+  // A lower threshold takes in thinner bins, so the front lies at least as far.
+  EXPECT_GE(m["L_fin_at_half_threshold_m"].get<double>(), L_fin);
+  EXPECT_LE(m["L_fin_at_double_threshold_m"].get<double>(), L_fin);
   EXPECT_LE(m["H_fin_m"].get<double>(), height * (1.0 + settling));
   // 0.05 s is a quarter of t_c; a collapsing column takes several t_c to stop (C2009 Table 1:
   // t_fin of about 3 t_c and more), so no arrest time can exist yet: NaN is written as null.
