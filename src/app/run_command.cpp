@@ -175,7 +175,9 @@ std::string summary_text(const metrics::Summary& s, const io::RunCost& cost, dou
   text << "final height H_fin = " << s.H_fin << " m (at the back wall " << s.H_fin_back_wall << " m), H_fin/L_ini = "
        << s.H_fin / s.L_ini << "\n";
   if (std::isfinite(s.t_fin)) {
-    text << "arrest t_fin = " << s.t_fin << " s = " << s.t_fin / s.t_c << " t_c\n";
+    text << "arrest t_fin = " << s.t_fin << " s";
+    if (s.flow_start > 0.0) text << ", " << s.flow_duration() << " s after the gate's removal";
+    text << " = " << s.flow_duration() / s.t_c << " t_c\n";
   } else {
     text << "arrest: the front had not stopped by the end of the run\n";
   }

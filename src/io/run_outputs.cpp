@@ -282,8 +282,8 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
   JsonObject normalised;
   normalised.set("delta_L_over_L_ini", s.delta_L / s.L_ini)
       .set("H_fin_over_L_ini", s.H_fin / s.L_ini)
-      .set("t_fin_over_sqrt_L_ini_over_g", s.t_fin / std::sqrt(s.L_ini / g))
-      .set("t_fin_over_t_c", s.t_fin / s.t_c);
+      .set("t_fin_over_sqrt_L_ini_over_g", s.flow_duration() / std::sqrt(s.L_ini / g))
+      .set("t_fin_over_t_c", s.flow_duration() / s.t_c);
   JsonObject energy;
   energy.set("gravity_work_J_m", s.gravity_work)
       .set("max_abs_residual_J_m", s.max_energy_residual)
@@ -334,6 +334,7 @@ void RunOutputs::write_metrics(const metrics::Summary& s, const core::Relaxation
       .set("H_fin_back_wall_m", s.H_fin_back_wall)
       .set("H_fin_from_volume_m", s.H_fin_from_volume)
       .set("t_fin_s", s.t_fin)
+      .set("flow_duration_s", s.flow_duration())
       .set("t_c_s", s.t_c)
       .set("normalised", normalised)
       .set("front_mass99_m", s.front_mass99)
@@ -409,7 +410,7 @@ void RunOutputs::write_summary_figure(const core::Simulation& simulation, const 
   std::snprintf(line, sizeof line, "H_fin = %.3f m (H_fin/L_ini = %.3g)", summary.H_fin, summary.H_fin / summary.L_ini);
   figure.text_lines.emplace_back(line);
   if (std::isfinite(summary.t_fin)) {
-    std::snprintf(line, sizeof line, "t_fin = %.3f s = %.3g t_c", summary.t_fin, summary.t_fin / summary.t_c);
+    std::snprintf(line, sizeof line, "t_fin = %.3f s = %.3g t_c", summary.t_fin, summary.flow_duration() / summary.t_c);
   } else {
     std::snprintf(line, sizeof line, "t_fin: the front had not stopped");
   }

@@ -90,6 +90,7 @@ Summary Recorder::summary(const core::Simulation& simulation, const std::string&
   out.H_fin_back_wall = final_profile.surface.front();
   out.H_fin_from_volume = *std::max_element(final_profile.thickness.begin(), final_profile.thickness.end());
   out.t_fin = arrest_time();
+  out.flow_start = flow_start_;
   out.t_c = t_c_;
   out.front_mass99 = final_fronts.mass99;
   out.farthest_point = final_fronts.farthest;

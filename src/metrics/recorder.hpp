@@ -37,6 +37,8 @@ struct Summary {
   // it counts any numerical volume gain (volume_relative_change) and aliases between bins.
   double H_fin_from_volume = 0.0;
   double t_fin = 0.0;                   // s, NaN when the front had not stopped by the end
+  double flow_start = 0.0;              // s, the gate's removal (walls.gate_removal_time_s)
+  double flow_duration() const { return t_fin - flow_start; }  // s: what C2009's t_fin measures
   double t_c = 0.0;                     // s, sqrt(H_ini / g)
   double front_mass99 = 0.0, farthest_point = 0.0;  // m
   // The final front at half and at twice metrics.front_threshold, m: how much L_fin hangs on the

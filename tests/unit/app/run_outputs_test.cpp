@@ -681,19 +681,26 @@ TEST(ManyFrames, TheTablesEndWholeAndAreRewrittenFarFewerTimesThanFrames) {
 // speeds ~1e-6 m/s): the run stopped at 0.06 s, before the gate went, with t_fin = 0 and the
 // runout 0. The arrest is sought from the gate's removal on: the run goes past it and the
 // column spreads (tiny_step at 0.5 s after a release at t = 0 runs out 0.1 m and more; here
-// 0.3 s after the gate went, at least a cell).
+// at least a cell). With phi = 40 deg (at 30 this coarse column still creeps at 3 cm/s after 1.2
+// s) it arrests within the 1.3 s after the gate went, and its flow's duration counts from the
+// removal on.
 TEST(DelayedGate, TheRunDoesNotStopBeforeTheGateIsRemoved) {
   ScratchFolder scratch("delayed_gate");
   const fs::path out = scratch.path() / "out";
   const ProcessResult result = run_runout({"run", test_data("sites/tiny_step").string(), "-o", out.string(), "-q", "--set",
-                                           "walls.gate_removal_time_s=0.2", "--set", "solver.end_time_s=0.5", "--set",
-                                           "output.vtk=false"},
+                                           "walls.gate_removal_time_s=0.2", "--set", "solver.end_time_s=1.5", "--set",
+                                           "output.vtk=false", "--set", "material.friction_angle_deg=40"},
                                           scratch.path());
   ASSERT_EQ(result.exit_status, 0) << result.err;
   const json m = json::parse(read_whole_file(out / "metrics.json"));
   EXPECT_GE(m["end_time_s"].get<double>(), 0.2) << m.dump();
   EXPECT_GT(m["delta_L_m"].get<double>(), cell_size) << m.dump();
-  if (m["t_fin_s"].is_number()) EXPECT_GE(m["t_fin_s"].get<double>(), 0.2) << m.dump();
+  ASSERT_TRUE(m["t_fin_s"].is_number()) << m.dump();
+  EXPECT_GE(m["t_fin_s"].get<double>(), 0.2) << m.dump();
+  // C2009's t_fin is the flow's duration from the gate's removal: so are the normalised forms.
+  const double duration = m["t_fin_s"].get<double>() - 0.2;
+  EXPECT_NEAR(m["flow_duration_s"].get<double>(), duration, 1e-12);
+  EXPECT_NEAR(m["normalised"]["t_fin_over_t_c"].get<double>(), duration / m["t_c_s"].get<double>(), 1e-12);
 }
 
 // A tall column (a = 10, H_ini = 1 m) at a coarse 25 mm. Its upper material is shortened several
