@@ -468,6 +468,14 @@ void Simulation::transfer_to_grid() {
   grid_.reset(reset_box_.united(work_.bins.reach));
   reset_box_ = work_.bins.reach;
   kernels_.points_to_grid(points_, work_.bins, gravity_, apic_, grid_);
+  if (flip_ > 0.0 && recording_) {
+    if (flip_old_velocity_.empty()) flip_old_velocity_ = GridArray<Vec2>(static_cast<std::size_t>(grid_.geometry.n_nodes()));
+    const double floor = mass_floor();
+    for_each_node(grid_.geometry, reset_box_, true, [&](int node) {
+      const double m = grid_.mass[node];
+      flip_old_velocity_[node] = m > floor ? Vec2(grid_.momentum[node] / m) : Vec2::Zero();
+    });
+  }
   if (!recording_) return;
   // The projection's loss (docs/theory.md, "Energies"): the points' kinetic energy minus the
   // nodes' 1/2 |p_i|^2 / m_i, before the walls add their images.
@@ -498,7 +506,7 @@ TransferResult Simulation::transfer_to_points(bool relaxing) {
   const bool usl = usl_ || relaxing;
   // The relaxation before release is quasi-static and damped: the transfer alone, no FLIP.
   const TransferResult transfer =
-      kernels_.grid_to_points(grid_, apic_, usl, relaxing ? 0.0 : flip_, mass_floor(), points_, work_);
+      kernels_.grid_to_points(grid_, apic_, usl, relaxing ? 0.0 : flip_, flip_old_velocity_, points_, work_);
   if (recording_) {
     // The interpolation's loss: the nodes' kinetic energy after the update and the walls, weighed
     // by the material's own nodal masses (those of the points' weights), minus the points' new one.

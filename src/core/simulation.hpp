@@ -209,6 +209,10 @@ class Simulation {
   // over the nodes of reset_box_ in for_each_node's order.
   double step_transfer_loss_ = 0.0;
   std::vector<double> material_node_mass_;
+  // With FLIP: the material's own nodal velocities as points-to-grid left them, before the walls'
+  // images and the force (p_i / m_i; zero at or below the mass floor), node-indexed over the grid
+  // and written over reset_box_: FLIP's old nodal field (transfer.hpp).
+  GridArray<Vec2> flip_old_velocity_;
   std::vector<WallState> walls_before_step_;  // step()'s copy, put back when a guard stops the step
   double energy_scale_ = 0.0;    // total energy at release with potential above the grid's base
   double time_step_at_release_ = 0.0;

@@ -165,8 +165,8 @@ void momentum_to_grid(const Points& points, const Workspace& work, bool apic, Gr
 
 // With_flip a template argument, so that the default path (no FLIP) is the plain transfer's code.
 template <class Shape, bool with_flip>
-TransferResult grid_to_points_with(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
-                                   const Points& points, Workspace& work) {
+TransferResult grid_to_points_with(const Grid& grid, bool apic, bool with_gradient, double flip,
+                                   const GridArray<Vec2>& old_velocity, const Points& points, Workspace& work) {
   const double inertia_inverse = Shape::inertia_inverse(grid.geometry.cell_size);
   const auto n = static_cast<std::int64_t>(points.size());
   double max_speed_squared = 0.0;
@@ -181,9 +181,7 @@ TransferResult grid_to_points_with(const Grid& grid, bool apic, bool with_gradie
       v += w * vi;
       L += vi * grad.transpose();
       if constexpr (!Shape::is_linear) B += w * vi * dx.transpose();
-      if constexpr (with_flip) {
-        if (grid.mass[node] > mass_floor) v_old += (w / grid.mass[node]) * grid.momentum[node];
-      }
+      if constexpr (with_flip) v_old += w * old_velocity[node];
     });
     if constexpr (with_flip) v += flip * (points.v[p] - v_old);
     work.v_next[p] = v;
@@ -195,10 +193,10 @@ TransferResult grid_to_points_with(const Grid& grid, bool apic, bool with_gradie
 }
 
 template <class Shape>
-TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
-                              const Points& points, Workspace& work) {
-  return flip > 0.0 ? grid_to_points_with<Shape, true>(grid, apic, with_gradient, flip, mass_floor, points, work)
-                    : grid_to_points_with<Shape, false>(grid, apic, with_gradient, flip, mass_floor, points, work);
+TransferResult grid_to_points(const Grid& grid, bool apic, bool with_gradient, double flip,
+                              const GridArray<Vec2>& old_velocity, const Points& points, Workspace& work) {
+  return flip > 0.0 ? grid_to_points_with<Shape, true>(grid, apic, with_gradient, flip, old_velocity, points, work)
+                    : grid_to_points_with<Shape, false>(grid, apic, with_gradient, flip, old_velocity, points, work);
 }
 
 template <class Shape>

@@ -116,10 +116,13 @@ struct Kernels {
   void (*momentum_to_grid)(const Points& points, const Workspace& work, bool apic, Grid& grid);
   // Velocities and the APIC matrix into the workspace (v_next, C_next); the velocity gradient
   // too when `with_gradient` (USL). With flip > 0 each point also keeps that share of its own
-  // velocity's departure from the old nodal field, v_p + sum w (v_i - m_i^-1 p_i) at flip = 1
-  // (FLIP), read from the nodal momenta points-to-grid left (nodes at or below mass_floor: zero).
-  TransferResult (*grid_to_points)(const Grid& grid, bool apic, bool with_gradient, double flip, double mass_floor,
-                                   const Points& points, Workspace& work);
+  // velocity's departure from the old nodal field, v_p + sum w (v_i - v_i_old) at flip = 1
+  // (FLIP). `old_velocity` (read only with flip > 0) is that field: the material's own nodal
+  // velocities before the walls and the force, so that the increment v_i - v_i_old carries the
+  // walls' impulse too (read after the walls' fold, which removes the normal momentum at a wall
+  // node, it left a point moving into a wall the share flip of its approach speed every step).
+  TransferResult (*grid_to_points)(const Grid& grid, bool apic, bool with_gradient, double flip,
+                                   const GridArray<Vec2>& old_velocity, const Points& points, Workspace& work);
   // The velocity gradient alone (MUSL), at the points' current positions.
   void (*velocity_gradient)(const Grid& grid, const Points& points, Workspace& work);
 };

@@ -212,6 +212,35 @@ TEST(TransferDissipation, FlipFractionKeepsItsShareOfTheRelativeVelocity) {
   }
 }
 
+// FLIP at a wall: one point in the first cell above a free-slip base, moving into it, no force.
+// Its nodal field before the update is its own velocity v_p on every node of its stencil (C_p = 0:
+// a uniform field), so FLIP's v_p + f sum w (v_i - v_p) = (1 - f) v_p + f sum w v_i: at f = 1 the
+// PIC velocity sum w v_i, whatever the walls did to v_i. The reference is the PIC run of the same
+// scene (flip 0: no FLIP code at all) to round-off; and the wall takes some of the approach speed
+// (the mirror image's opposite normal velocity on the nodes inside), so the point moves into it
+// slower than it came.
+TEST(TransferDissipation, FlipFeelsTheWall) {
+  for (const auto& transfer : all_transfers) {
+    if (transfer.flip > 0.0) continue;  // the fraction is the loop's
+    SCOPED_TRACE(transfer.name);
+    const Vec2 v_p(0.5, -1.0);
+    Vec2 after[2];
+    for (const int k : {0, 1}) {
+      domain::Scene scene = free_scene({transfer.shape, transfer.velocity, "", k == 0 ? 0.0 : 1.0}, 0.1, 8, 0.0, 0.0);
+      scene.walls = {testing::mirror_wall("base", 1, 0.0, +1)};
+      core::Simulation simulation(scene);
+      simulation.mutable_points() = core::Points{};
+      simulation.mutable_points().add(Vec2(0.3617, 0.0428), 0.0025, density, 0, 0);
+      simulation.form_initial_state();
+      set_velocities(simulation, {v_p});
+      simulation.step();
+      after[k] = simulation.points().v[0];
+    }
+    EXPECT_NEAR((after[1] - after[0]).norm(), 0.0, 1e-12) << after[1].transpose() << " against PIC " << after[0].transpose();
+    EXPECT_GT(after[1].y(), v_p.y() + 0.1);
+  }
+}
+
 // Free fall (a stress-free block under gravity, no walls): the transfers lose nothing (a uniform
 // field, above), yet the explicit step does lose energy, and the residual must show it. With
 // v' = v + g dt on every node and x' = x + dt v' at every point, a step changes the kinetic
