@@ -342,9 +342,6 @@ int run(const RunOptions& options) {
     return io::RunCost{std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(),
                        process_cpu_seconds() - cpu_start, 1};
   };
-  const auto whole_run = [&](const io::RunCost& session) {
-    return io::RunCost{earlier.wall_s + session.wall_s, earlier.cpu_s + session.cpu_s, earlier.sessions + 1};
-  };
   core::RelaxationReport relaxation;
   if (resuming) {
     relaxation = resumed->relaxation;
@@ -381,15 +378,16 @@ int run(const RunOptions& options) {
     checkpoint.samples = recorder.samples();
     checkpoint.initial_mass = recorder.initial_mass();
     checkpoint.initial_volume = recorder.initial_volume();
+    checkpoint.source_top = recorder.source_top();
     checkpoint.next_sample_time = schedule.next_sample;
     checkpoint.next_frame_time = schedule.next_frame;
     checkpoint.next_checkpoint_time = schedule.next_checkpoint;
     checkpoint.outputs = outputs.written();
-    checkpoint.cost = whole_run(this_session());
+    checkpoint.cost = earlier.and_then(this_session());
     io::write_checkpoint(checkpoint_file, checkpoint, simulation.points());
   };
   if (resuming) {
-    recorder.restore(resumed->samples, resumed->initial_mass, resumed->initial_volume);
+    recorder.restore(resumed->samples, resumed->initial_mass, resumed->initial_volume, resumed->source_top);
     outputs.resume(resumed->outputs, recorder);
     outputs.log("resumed from " + provenance.resumed_from);
     if (written_by_another_runout(resumed->provenance.version, resumed->provenance.git_revision)) {
@@ -467,7 +465,7 @@ int run(const RunOptions& options) {
   if (outputs.last_frame_time() < simulation.time()) outputs.write_frame(simulation, recorder, output.vtk);
   outputs.finish(recorder);
   const io::RunCost session = this_session();
-  const io::RunCost cost = whole_run(session);
+  const io::RunCost cost = earlier.and_then(session);
   const metrics::Summary summary = recorder.summary(simulation, stop_reason);
   outputs.write_metrics(summary, relaxation, cost, session, simulation);
   if (output.summary_png) outputs.write_summary_figure(simulation, recorder, summary);

@@ -110,6 +110,12 @@ class Ranks {
   int size_ = 1;
 };
 
+std::string host_name() {
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
+  return host;
+}
+
 // OUT/study.lock, held (flock) by the one study that writes into OUT: a second `runout study` on
 // the same folder, from another terminal or a job run twice, would otherwise run the same cases
 // into the same folders at once. The kernel drops the lock when the process ends, however it ends,
@@ -138,9 +144,7 @@ class StudyLock {
                        folder.string() + " (it holds " + file.string() +
                        "); wait for it to end, or give this one another -o folder");
     }
-    char host[256] = "";
-    gethostname(host, sizeof host - 1);
-    const std::string holder = std::to_string(::getpid()) + "@" + host + "\n";
+    const std::string holder = std::to_string(::getpid()) + "@" + host_name() + "\n";
     if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, holder.data(), holder.size(), 0) != static_cast<ssize_t>(holder.size())) {
       // The lock holds either way; only the note of who holds it is missing.
     }
@@ -245,15 +249,13 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash, std::
 void record_case(const fs::path& case_folder, const io::RunCost& cost, double session_wall, double session_cpu, int rank,
                  bool resumed, int exit_status, const PlannedCase& entry) {
   if (!fs::is_directory(case_folder)) return;  // the run stopped before it wrote anything
-  char host[256] = "";
-  gethostname(host, sizeof host - 1);
   nlohmann::json json = {{"wall_time_s", cost.wall_s},
                          {"cpu_time_s", cost.cpu_s},
                          {"sessions", cost.sessions},
                          {"wall_time_this_session_s", session_wall},
                          {"cpu_time_this_session_s", session_cpu},
                          {"rank", rank},
-                         {"host", host},
+                         {"host", host_name()},
                          {"resumed", resumed},
                          {"exit_status", exit_status},
                          {"config_hash", entry.config_hash},
@@ -516,7 +518,6 @@ int study(const StudyOptions& options, const Ranks& ranks, bool& every_rank_stop
     if (ranks.rank() == 0) print_plan(study, cases, folder);
     return exit_ok;
   }
-  for (PlannedCase& entry : cases) as_last_run(entry, study, folder);
   // Rank 0 holds the lock for all the ranks; they go on only when it has it, and stop together,
   // with its reason printed once, when it has not.
   std::unique_ptr<StudyLock> lock;
@@ -537,10 +538,12 @@ int study(const StudyOptions& options, const Ranks& ranks, bool& every_rank_stop
     return exit_bad_input;
   }
   if (const char* hold = std::getenv("RUNOUT_DEBUG_STUDY_HOLD"); hold != nullptr && ranks.rank() == 0) {
-    // A test's hook (study_command_test.cpp): holding the lock, wait (at most two minutes) until
+    // A test's hook (study_command_test.cpp): holding the lock, wait (at most ten minutes) until
     // the file named exists, so that a second study can be started against this one.
-    for (int k = 0; k < 6000 && !fs::exists(hold); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int k = 0; k < 30000 && !fs::exists(hold); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  // What the cases not selected last ran with, read under the lock (another study may have run them).
+  for (PlannedCase& entry : cases) as_last_run(entry, study, folder);
 
   int status = exit_ok;
   std::size_t position = 0;
@@ -586,8 +589,8 @@ int study(const StudyOptions& options, const Ranks& ranks, bool& every_rank_stop
     const int case_status = run_site(run);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double cpu = process_cpu_seconds() - cpu_start;
-    record_case(case_folder, {earlier.wall_s + seconds, earlier.cpu_s + cpu, earlier.sessions + 1}, seconds, cpu,
-                ranks.rank(), state == CaseState::resumable, case_status, entry);
+    record_case(case_folder, earlier.and_then({seconds, cpu, 1}), seconds, cpu, ranks.rank(),
+                state == CaseState::resumable, case_status, entry);
     line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
          << std::setprecision(3) << seconds << " s";
     if (reached_domain_end(case_folder)) line << "; the flow reached the end of its domain, which bounds its runout";

@@ -322,10 +322,13 @@ void write_walls(hid_t file, const std::vector<core::WallState>& walls) {
   write_array(group, "work_J_m", work, 1);
 }
 
-void write_samples(hid_t file, std::vector<metrics::Sample> samples, double initial_mass, double initial_volume) {
+void write_samples(hid_t file, const Checkpoint& checkpoint) {
+  std::vector<metrics::Sample> samples = checkpoint.samples;  // a copy: sample_columns name fields by reference
   Handle recorder = create_group(file, "recorder");
-  set_real(recorder, "initial_mass_kg_m", initial_mass);
-  set_real(recorder, "initial_volume_m2", initial_volume);
+  set_real(recorder, "initial_mass_kg_m", checkpoint.initial_mass);
+  set_real(recorder, "initial_volume_m2", checkpoint.initial_volume);
+  set_real(recorder, "source_top_x_m", checkpoint.source_top.x());
+  set_real(recorder, "source_top_z_m", checkpoint.source_top.y());
   Handle group = create_group(recorder, "samples");
   std::vector<std::int64_t> steps;
   for (const auto& sample : samples) steps.push_back(sample.step);
@@ -641,6 +644,8 @@ std::vector<metrics::Sample> read_samples(const Reader& reader, hid_t file, Chec
   Handle recorder = reader.open_group(file, "/", "recorder");
   checkpoint.initial_mass = reader.real(recorder, "/recorder", "initial_mass_kg_m");
   checkpoint.initial_volume = reader.real(recorder, "/recorder", "initial_volume_m2");
+  checkpoint.source_top = Vec2(reader.real(recorder, "/recorder", "source_top_x_m"),
+                               reader.real(recorder, "/recorder", "source_top_z_m"));
   Handle group = reader.open_group(recorder, "/recorder", "samples");
   const auto steps = reader.array<std::int64_t>(group, where, "step", 1);
   std::vector<metrics::Sample> samples(steps.size());
@@ -780,7 +785,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& check
       write_run(out, checkpoint);
       write_points(out, points);
       write_walls(out, checkpoint.simulation.walls);
-      write_samples(out, checkpoint.samples, checkpoint.initial_mass, checkpoint.initial_volume);
+      write_samples(out, checkpoint);
       write_outputs(out, checkpoint.outputs);
       out.close("cannot close " + temporary.string());
     } catch (const Failure& failure) {

@@ -43,6 +43,7 @@ struct Checkpoint {
   std::vector<metrics::Sample> samples;
   double initial_mass = 0.0;           // the Recorder's sums at release, kg/m and m2
   double initial_volume = 0.0;
+  Vec2 source_top = Vec2::Zero();      // the Recorder's source top at release (x rear, z top), m
   // The run loop's schedule: simulated times of the next sample, frame and checkpoint, s.
   double next_sample_time = 0.0;
   double next_frame_time = 0.0;

@@ -410,7 +410,12 @@ void RunOutputs::write_summary_figure(const core::Simulation& simulation, const 
   std::snprintf(line, sizeof line, "H_fin = %.3f m (H_fin/L_ini = %.3g)", summary.H_fin, summary.H_fin / summary.L_ini);
   figure.text_lines.emplace_back(line);
   if (std::isfinite(summary.t_fin)) {
-    std::snprintf(line, sizeof line, "t_fin = %.3f s = %.3g t_c", summary.t_fin, summary.flow_duration() / summary.t_c);
+    if (summary.flow_start > 0.0) {
+      std::snprintf(line, sizeof line, "t_fin = %.3f s, %.3f s after the gate = %.3g t_c", summary.t_fin,
+                    summary.flow_duration(), summary.flow_duration() / summary.t_c);
+    } else {
+      std::snprintf(line, sizeof line, "t_fin = %.3f s = %.3g t_c", summary.t_fin, summary.flow_duration() / summary.t_c);
+    }
   } else {
     std::snprintf(line, sizeof line, "t_fin: the front had not stopped");
   }

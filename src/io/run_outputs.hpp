@@ -32,6 +32,8 @@ struct RunCost {
   double wall_s = 0.0;  // wall time from the initial relaxation on, s
   double cpu_s = 0.0;   // CPU time of the process (user + system, every thread) over the same, s
   int sessions = 0;     // how many sessions the run took (1: never resumed)
+  // This cost and one more session's.
+  RunCost and_then(const RunCost& session) const { return {wall_s + session.wall_s, cpu_s + session.cpu_s, sessions + 1}; }
 };
 
 // What the outputs of a run hold so far (saved in its checkpoint): run.pvd's frames and

@@ -10,7 +10,7 @@ namespace runout::metrics {
 namespace {
 
 // Half the side of the square a point stands for (its area is its current volume per metre).
-double half_size(const core::Points& points, std::size_t p) { return 0.5 * std::sqrt(points.volume(p)); }
+double half_size(const core::Points& points, std::size_t p) { return half_side(points.volume(p)); }
 
 }  // namespace
 

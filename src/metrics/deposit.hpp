@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 // The deposit as a user measures it: thickness along the section, the front, the arrest
 // (definitions fixed in ARCHITECTURE.md, "Front and stop", and docs/theory.md, "What a run reports").
 #include <vector>
@@ -19,6 +20,9 @@ struct DepositProfile {
 };
 
 DepositProfile deposit_profile(const core::Points& points, double x_min, double bin_width, int n_bins, double z_base);
+
+// Half the side of a point's square share of material of `area` (m2): its reach from its centre.
+inline double half_side(double area) { return 0.5 * std::sqrt(area); }
 
 struct Fronts {
   double front = 0.0;      // farthest material edge among bins thicker than the threshold, m

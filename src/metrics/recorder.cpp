@@ -25,6 +25,17 @@ Recorder::Recorder(const core::Simulation& simulation) {
     initial_mass_ += points.mass[p];
     initial_volume_ += points.volume0[p];
   }
+  // The source's top: the highest top edge of the material at release, and of the points within a
+  // tenth of a bin of that height the rearmost edge (the flow runs towards +x): for the step
+  // collapse the column's top at the back wall, (0, H_ini) to the relaxation's settling.
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < points.size(); ++p) top = std::max(top, points.x[p].y() + half_side(points.volume0[p]));
+  double rear = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const double half = half_side(points.volume0[p]);
+    if (points.x[p].y() + half >= top - 0.1 * bin_width_) rear = std::min(rear, points.x[p].x() - half);
+  }
+  source_top_ = Vec2(rear, top);
 }
 
 DepositProfile Recorder::profile(const core::Simulation& simulation) const {
@@ -96,18 +107,8 @@ Summary Recorder::summary(const core::Simulation& simulation, const std::string&
   out.farthest_point = final_fronts.farthest;
   out.L_fin_half_threshold = fronts(points, final_profile, 0.5 * settings_.front_threshold * H_ini_).front;
   out.L_fin_double_threshold = fronts(points, final_profile, 2.0 * settings_.front_threshold * H_ini_).front;
-  // The source's top: the highest top edge of the material at release (x_start; the half side from
-  // its initial area), and of the points within a tenth of a bin of that height the rearmost edge
-  // (the flow runs towards +x): for the step collapse the column's top at the back wall, (0, H_ini).
-  double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t p = 0; p < points.size(); ++p) top = std::max(top, points.x_start[p].y() + 0.5 * std::sqrt(points.volume0[p]));
-  double rear = std::numeric_limits<double>::infinity();
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    const double half = 0.5 * std::sqrt(points.volume0[p]);
-    if (points.x_start[p].y() + half >= top - 0.1 * bin_width_) rear = std::min(rear, points.x_start[p].x() - half);
-  }
-  out.fahrboeschung_drop = top - z_base_;
-  out.fahrboeschung_reach = out.L_fin - rear;
+  out.fahrboeschung_drop = source_top_.y() - z_base_;
+  out.fahrboeschung_reach = out.L_fin - source_top_.x();
   out.fahrboeschung_deg = out.fahrboeschung_reach > 0.0
                               ? std::atan2(out.fahrboeschung_drop, out.fahrboeschung_reach) * 180.0 / std::numbers::pi
                               : std::numeric_limits<double>::quiet_NaN();

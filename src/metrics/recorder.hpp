@@ -84,13 +84,18 @@ class Recorder {
   // the arrest test and the relative changes go on as if the run had never stopped (the sums are
   // restored, not recomputed: summed over the points in another order they could differ in the
   // last bit).
-  void restore(std::vector<Sample> samples, double initial_mass, double initial_volume) {
+  void restore(std::vector<Sample> samples, double initial_mass, double initial_volume, const Vec2& source_top) {
     samples_ = std::move(samples);
     initial_mass_ = initial_mass;
     initial_volume_ = initial_volume;
+    source_top_ = source_top;
   }
   double initial_mass() const { return initial_mass_; }      // kg/m, at release
   double initial_volume() const { return initial_volume_; }  // m2, sum of the points' initial areas
+  // The top of the source at release, where the Fahrboeschung is measured from (Summary), m: x its
+  // rearmost edge, z its highest top edge. Taken when the Recorder is made, at release, before any
+  // point splits (a split point's halves share its release position with half its area each).
+  const Vec2& source_top() const { return source_top_; }
   // The run may stop: the front has arrested (still for the arrest window) and every point has
   // been slower than the stop speed for the stop window (ARCHITECTURE.md, "Front and stop").
   bool arrested() const;
@@ -112,6 +117,7 @@ class Recorder {
   double z_base_ = 0.0;
   double initial_mass_ = 0.0;
   double initial_volume_ = 0.0;
+  Vec2 source_top_ = Vec2::Zero();
   std::vector<Sample> samples_;
 };
 

@@ -701,6 +701,11 @@ TEST(DelayedGate, TheRunDoesNotStopBeforeTheGateIsRemoved) {
   const double duration = m["t_fin_s"].get<double>() - 0.2;
   EXPECT_NEAR(m["flow_duration_s"].get<double>(), duration, 1e-12);
   EXPECT_NEAR(m["normalised"]["t_fin_over_t_c"].get<double>(), duration / m["t_c_s"].get<double>(), 1e-12);
+  // Points split in this flow, the column's top ones among them: the Fahrboeschung still starts
+  // at the column's top at the back wall, at release (as in TinyRun: to the settling).
+  ASSERT_GT(m["n_points_split"].get<long>(), 0);
+  EXPECT_NEAR(m["fahrboeschung_drop_m"].get<double>(), height, settling * height);
+  EXPECT_NEAR(m["fahrboeschung_reach_m"].get<double>(), m["L_fin_m"].get<double>(), settling * width);
 }
 
 // A tall column (a = 10, H_ini = 1 m) at a coarse 25 mm. Its upper material is shortened several

@@ -222,6 +222,20 @@ TEST(Study, ASecondStudyOnTheSameFolderIsRefusedWhileTheFirstRuns) {
   ::setenv("RUNOUT_DEBUG_STUDY_HOLD", go.c_str(), 1);
   const int first = testing::start_runout(arguments, scratch.path());
   ::unsetenv("RUNOUT_DEBUG_STUDY_HOLD");
+  // Whatever fails below, the first study is let go and waited for (not left held).
+  struct Release {
+    fs::path go;
+    int pid;
+    int status = -1;
+    int wait() {
+      if (status < 0) {
+        write_whole_file(go, "");
+        status = testing::wait_for(pid);
+      }
+      return status;
+    }
+    ~Release() { wait(); }
+  } release{go, first};
   const std::string holder = std::to_string(first) + "@";
   bool held = false;
   for (int k = 0; k < 3000 && !held; ++k) {  // at most a minute
@@ -249,8 +263,7 @@ TEST(Study, ASecondStudyOnTheSameFolderIsRefusedWhileTheFirstRuns) {
     EXPECT_EQ(two.err.find("MPI_ABORT"), std::string::npos) << two.err;
     EXPECT_TRUE(snapshot(out) == before) << "the refused study under mpirun wrote into the folder";
   }
-  write_whole_file(go, "");
-  EXPECT_EQ(testing::wait_for(first), 0);
+  EXPECT_EQ(release.wait(), 0);
   EXPECT_TRUE(fs::exists(out / "cases" / "friction_phi40" / "metrics.json"));
   // Once the first has ended the lock is free: the same command runs (and keeps both cases).
   const auto after = run_runout(arguments, scratch.path());

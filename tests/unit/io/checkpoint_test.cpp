@@ -124,6 +124,7 @@ Checkpoint example_checkpoint(int n_points) {
   }
   checkpoint.initial_mass = 128.0 * 1.0 / 3.0;  // not exact in binary: all 53 bits must survive
   checkpoint.initial_volume = 0.08 + 0.0625 * std::numeric_limits<double>::epsilon();
+  checkpoint.source_top = Vec2(1.0 / 3.0, 0.4 - std::numeric_limits<double>::epsilon());
   checkpoint.next_sample_time = 0.015;
   checkpoint.next_frame_time = 0.04;
   checkpoint.next_checkpoint_time = std::nextafter(0.25, 1.0);
@@ -245,6 +246,8 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   }
   EXPECT_TRUE(same_bits(a.initial_mass, b.initial_mass));
   EXPECT_TRUE(same_bits(a.initial_volume, b.initial_volume));
+  EXPECT_TRUE(same_bits(a.source_top.x(), b.source_top.x()));
+  EXPECT_TRUE(same_bits(a.source_top.y(), b.source_top.y()));
   EXPECT_TRUE(same_bits(a.next_sample_time, b.next_sample_time));
   EXPECT_TRUE(same_bits(a.next_frame_time, b.next_frame_time));
   EXPECT_TRUE(same_bits(a.next_checkpoint_time, b.next_checkpoint_time));
