@@ -81,15 +81,16 @@ TEST(ValidationSubset, CoarseRunoutLiesWithinC2009ScaledByTheMeasuredCoarseGridR
   const auto reference = c2009_rows();
   const double study_tolerance = 0.25;
   // The coarse size's ratio to the finest, measured by the study's convergence groups
-  // (docs/validation.md, "Convergence in the cell size": rerun 2026-12-21 with stretched points
-  // splitting, the default since): a = 3.2, h = 26.8 mm (L_ini / 7): delta_L = 0.7001 m against
-  // 0.9535 m at the finest size, 3.125 mm: r = 0.734; a = 10, h = 25 mm: 0.9508 m against 1.1846 m:
-  // r = 0.803. Neither sequence is in the asymptotic range (the finest pairs 9.4 and 9.2 % apart),
+  // (docs/validation.md, "Convergence in the cell size": run again 2026-12-25 with the objective
+  // strain increment; records docs/data/studies/2026-12-25_convergence_objective): a = 3.2, h =
+  // 26.8 mm (L_ini / 7): delta_L = 0.7001 m against 0.9535 m at the finest size, 3.125 mm: r =
+  // 0.734; a = 10, h = 25 mm: 0.9510 m against 1.1845 m: r = 0.803. Neither sequence is in the
+  // asymptotic range (the finest pairs 8.8 and 8.7 % apart),
   // so the finest run stands in for the limit; a finer run that spread further would lower r.
   // Row 12 lies 2.2 % below its upper bound (0.716 m): its finest runout is +22.2 % from C2009's,
   // within the 25 % by 3 points (docs/validation.md, "The coarse subset in CI").
   const Expectation row12{"12", 0.7001 / 0.9535};
-  const Expectation row23{"23", 0.9508 / 1.1846};
+  const Expectation row23{"23", 0.9510 / 1.1845};
   for (const Expectation& expected : {row12, row23}) {
     const auto metrics = nlohmann::json::parse(read_whole_file(scratch / "out" / "cases" / ("coarse_row" + expected.row) / "metrics.json"));
     const ReferenceRow& c2009 = reference.at(expected.row);
