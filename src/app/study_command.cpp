@@ -12,16 +12,10 @@
 // first (each rank then runs its share cheapest first); the ranks share nothing but the file
 // system, the lock of OUT that rank 0 holds for them all (StudyLock, its outcome broadcast) and a
 // reduction before rank 0 writes the tables. Without a launcher runout does not start MPI and runs every case itself.
-#include <fcntl.h>
-#include <mpi.h>
-#include <sys/file.h>
-#include <unistd.h>
-
+// The ranks and the lock: study_ranks.hpp.
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +29,7 @@
 #include "app/commands.hpp"
 #include "app/cpu_time.hpp"
 #include "app/revision.hpp"
+#include "app/study_ranks.hpp"
 #include "app/errors.hpp"
 #include "config/site_config.hpp"
 #include "config/site_schema.hpp"
@@ -48,114 +43,6 @@ namespace runout::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-// MPI only when a launcher started this process (mpirun/srun set these), so that a plain
-// `runout study` needs no MPI run time set up.
-bool launched_by_mpi() {
-  for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"}) {
-    if (std::getenv(variable) != nullptr) return true;
-  }
-  return false;
-}
-
-class Ranks {
- public:
-  Ranks() {
-    if (!launched_by_mpi()) return;
-    MPI_Init(nullptr, nullptr);
-    active_ = true;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-    MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  }
-  ~Ranks() {
-    if (active_) MPI_Finalize();
-  }
-  Ranks(const Ranks&) = delete;
-  Ranks& operator=(const Ranks&) = delete;
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  // The largest of every rank's value (the study's exit status). A rank that has run its cases
-  // waits here for the others' without spinning: in a blocking collective Open MPI polls at full
-  // speed, which takes a core from the ranks still running cases (a study's ranks are usually one a
-  // core). So the reduction is started, and tested every tenth of a second.
-  int max(int value) const {
-    int result = value;
-    if (!active_) return result;
-    MPI_Request request = MPI_REQUEST_NULL;
-    MPI_Iallreduce(&value, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &request);
-    for (int done = 0;;) {
-      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-      if (done) return result;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  }
-  // Rank 0's text, on every rank.
-  std::string broadcast(const std::string& text) const {
-    if (!active_) return text;
-    long long length = static_cast<long long>(text.size());
-    MPI_Bcast(&length, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-    std::string received = rank_ == 0 ? text : std::string(static_cast<std::size_t>(length), '\0');
-    if (length > 0) MPI_Bcast(received.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD);
-    return received;
-  }
-  // A rank that cannot go on stops them all rather than leave the others at the barrier.
-  [[noreturn]] void abort(int status) const {
-    if (active_) MPI_Abort(MPI_COMM_WORLD, status);
-    std::exit(status);
-  }
-
- private:
-  bool active_ = false;
-  int rank_ = 0;
-  int size_ = 1;
-};
-
-std::string host_name() {
-  char host[256] = "";
-  gethostname(host, sizeof host - 1);
-  return host;
-}
-
-// OUT/study.lock, held (flock) by the one study that writes into OUT: a second `runout study` on
-// the same folder, from another terminal or a job run twice, would otherwise run the same cases
-// into the same folders at once. The kernel drops the lock when the process ends, however it ends,
-// so a killed study leaves no lock to clear; the file stays, saying who held it last. On a file
-// system without locks (Lustre mounted noflock, NFS without its lock daemon) the study goes on
-// unlocked and says so: refusing would leave it no way to run where studies run most.
-class StudyLock {
- public:
-  explicit StudyLock(const fs::path& folder) {
-    const fs::path file = folder / "study.lock";
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError("cannot open " + file.string() + ": " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int error = errno;
-      if (error == ENOLCK || error == ENOSYS || error == EOPNOTSUPP) {
-        std::cerr << "warning: cannot lock " << file.string() << " (" << std::strerror(error)
-                  << ": the file system has no locks); going on unlocked: see that no other study writes into "
-                  << folder.string() << "\n";
-        return;
-      }
-      std::string holder;
-      std::ifstream(file) >> std::noskipws >> holder;  // one word: pid@host
-      ::close(fd_);
-      if (error != EWOULDBLOCK) throw InputError("cannot lock " + file.string() + ": " + std::strerror(error));
-      throw InputError("another runout study" + (holder.empty() ? "" : " (process " + holder + ")") + " is writing into " +
-                       folder.string() + " (it holds " + file.string() +
-                       "); wait for it to end, or give this one another -o folder");
-    }
-    const std::string holder = std::to_string(::getpid()) + "@" + host_name() + "\n";
-    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, holder.data(), holder.size(), 0) != static_cast<ssize_t>(holder.size())) {
-      // The lock holds either way; only the note of who holds it is missing.
-    }
-  }
-  ~StudyLock() { ::close(fd_); }
-  StudyLock(const StudyLock&) = delete;
-  StudyLock& operator=(const StudyLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 struct PlannedCase {
   config::StudyCase study_case;
@@ -246,14 +133,14 @@ CaseState state_of(const fs::path& folder, const std::string& config_hash, std::
 // OUT/cases/<id>/study_case.json: what the case cost (a resumed case: its sessions' cost up to the
 // checkpoint it resumed from, and this session's), how its run ended, and the configuration it ran
 // with (what cases.csv lists of a case not selected).
-void record_case(const fs::path& case_folder, const io::RunCost& cost, double session_wall, double session_cpu, int rank,
+void record_case(const fs::path& case_folder, const io::RunCost& cost, const io::RunCost& session, int rank,
                  bool resumed, int exit_status, const PlannedCase& entry) {
   if (!fs::is_directory(case_folder)) return;  // the run stopped before it wrote anything
   nlohmann::json json = {{"wall_time_s", cost.wall_s},
                          {"cpu_time_s", cost.cpu_s},
                          {"sessions", cost.sessions},
-                         {"wall_time_this_session_s", session_wall},
-                         {"cpu_time_this_session_s", session_cpu},
+                         {"wall_time_this_session_s", session.wall_s},
+                         {"cpu_time_this_session_s", session.cpu_s},
                          {"rank", rank},
                          {"host", host_name()},
                          {"resumed", resumed},
@@ -588,9 +475,9 @@ int study(const StudyOptions& options, const Ranks& ranks, bool& every_rank_stop
     const double cpu_start = process_cpu_seconds();
     const int case_status = run_site(run);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double cpu = process_cpu_seconds() - cpu_start;
-    record_case(case_folder, earlier.and_then({seconds, cpu, 1}), seconds, cpu, ranks.rank(),
-                state == CaseState::resumable, case_status, entry);
+    const io::RunCost session{seconds, process_cpu_seconds() - cpu_start, 1};
+    record_case(case_folder, earlier.and_then(session), session, ranks.rank(), state == CaseState::resumable,
+                case_status, entry);
     line << (state == CaseState::resumable ? "resumed, " : "") << "exit status " << case_status << ", "
          << std::setprecision(3) << seconds << " s";
     if (reached_domain_end(case_folder)) line << "; the flow reached the end of its domain, which bounds its runout";
